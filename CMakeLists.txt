@@ -1,0 +1,111 @@
+cmake_minimum_required(VERSION 3.25)
+project(cortexfold VERSION 0.1.0 LANGUAGES C CXX)
+
+# ---------------------------------------------------------------- options
+option(CORTEXFOLD_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(CORTEXFOLD_BUILD_BENCH "Build bench/ (Google Benchmark); also registered as ctest smoke tests" ON)
+option(CORTEXFOLD_WITH_MPI "Build the MPI study driver (OpenMPI from Debian)" OFF)
+option(CORTEXFOLD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+option(CORTEXFOLD_WERROR "Treat warnings in project code as errors" ON)
+set(CORTEXFOLD_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
+    "Folder holding the read-only shared data (data/, docs/); tests that need it skip when absent")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# No -ffast-math anywhere: the solver's determinism tests compare bits, and the analysis
+# relies on IEEE NaN semantics for its statuses.
+
+# ---------------------------------------------------------------- dependencies
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(HDF5 REQUIRED COMPONENTS C CXX)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(tomlplusplus CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(fmt CONFIG REQUIRED)
+find_package(spdlog CONFIG REQUIRED)
+find_package(nanoflann CONFIG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ARPACK REQUIRED IMPORTED_TARGET arpack)
+# gmsh and CHOLMOD ship no CMake config on Debian 12.
+find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
+find_library(GMSH_LIBRARY gmsh REQUIRED)
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+find_library(SUITESPARSE_CONFIG_LIBRARY suitesparseconfig REQUIRED)
+add_library(cortexfold_gmsh INTERFACE)
+target_include_directories(cortexfold_gmsh SYSTEM INTERFACE ${GMSH_INCLUDE_DIR})
+target_link_libraries(cortexfold_gmsh INTERFACE ${GMSH_LIBRARY})
+add_library(cortexfold_cholmod INTERFACE)
+target_include_directories(cortexfold_cholmod SYSTEM INTERFACE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(cortexfold_cholmod INTERFACE ${CHOLMOD_LIBRARY} ${SUITESPARSE_CONFIG_LIBRARY})
+if(CORTEXFOLD_WITH_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
+
+find_package(Git QUIET)
+set(CORTEXFOLD_GIT_HASH "unknown")
+if(GIT_FOUND AND EXISTS "${CMAKE_SOURCE_DIR}/.git")
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD
+                  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE CORTEXFOLD_GIT_HASH
+                  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+endif()
+configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/cortexfold/version.hpp @ONLY)
+
+# ---------------------------------------------------------------- project-code warnings
+add_library(cortexfold_warnings INTERFACE)
+target_compile_options(cortexfold_warnings INTERFACE -Wall -Wextra -Wshadow
+                       $<$<BOOL:${CORTEXFOLD_WERROR}>:-Werror>)
+
+include(cmake/cortexfold_helpers.cmake)
+
+# ---------------------------------------------------------------- libraries
+# kernels/: the explicit solver only (no I/O, no CLI, no HDF5). Never includes host/.
+cortexfold_add_library(cortexfold_kernels kernels
+  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+target_include_directories(cortexfold_kernels PUBLIC ${CMAKE_SOURCE_DIR})
+
+# host/: one static library per folder, in dependency order.
+cortexfold_add_library(cortexfold_core host/core
+  PUBLIC cortexfold_kernels fmt::fmt spdlog::spdlog nlohmann_json::nlohmann_json)
+target_include_directories(cortexfold_core PUBLIC ${CMAKE_BINARY_DIR}/generated)
+cortexfold_add_library(cortexfold_mesh host/mesh PUBLIC cortexfold_core nanoflann::nanoflann)
+cortexfold_add_library(cortexfold_io host/io PUBLIC cortexfold_mesh)
+cortexfold_add_library(cortexfold_gen host/gen PUBLIC cortexfold_mesh PRIVATE cortexfold_gmsh)
+cortexfold_add_library(cortexfold_output host/output
+  PUBLIC cortexfold_mesh HDF5::HDF5 tomlplusplus::tomlplusplus)
+cortexfold_add_library(cortexfold_analysis host/analysis
+  PUBLIC cortexfold_mesh cortexfold_io PRIVATE cortexfold_cholmod PkgConfig::ARPACK)
+cortexfold_add_library(cortexfold_sim host/sim
+  PUBLIC cortexfold_mesh cortexfold_io cortexfold_output cortexfold_kernels)
+cortexfold_add_library(cortexfold_study host/study
+  PUBLIC cortexfold_sim cortexfold_analysis cortexfold_gen)
+
+add_executable(cortexfold)
+file(GLOB CORTEXFOLD_CLI_SOURCES CONFIGURE_DEPENDS host/cli/*.cpp)
+target_sources(cortexfold PRIVATE ${CORTEXFOLD_CLI_SOURCES})
+target_link_libraries(cortexfold PRIVATE cortexfold_study cortexfold_io cortexfold_gen
+                      cortexfold_analysis cortexfold_sim cortexfold_output CLI11::CLI11
+                      cortexfold_warnings)
+if(CORTEXFOLD_WITH_MPI)
+  target_link_libraries(cortexfold PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(cortexfold PRIVATE CORTEXFOLD_HAVE_MPI=1)
+endif()
+
+# ---------------------------------------------------------------- tests, benchmarks, fuzzers
+if(CORTEXFOLD_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CORTEXFOLD_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(CORTEXFOLD_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

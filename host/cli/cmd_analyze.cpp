@@ -1,0 +1,11 @@
+// Placeholder registration until the 'analyze' command lands; it says so and exits 2.
+#include "host/cli/commands.hpp"
+#include "host/core/error.hpp"
+
+namespace cf::cli {
+void register_analyze(CLI::App& app) {
+  auto* sub = app.add_subcommand("analyze", "(not available in this build yet)");
+  sub->allow_extras();
+  sub->callback([] { throw UsageError("'cortexfold analyze' is not available in this build yet"); });
+}
+}  // namespace cf::cli

@@ -1,0 +1,52 @@
+#pragma once
+// Helpers shared by the GoogleTest suites.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+namespace cf::test {
+
+/// Folder of the read-only shared data (../shared/data next to the repository), from the
+/// CORTEXFOLD_SHARED_DIR environment variable that ctest sets. Empty when absent.
+inline std::filesystem::path shared_data_dir() {
+  const char* d = std::getenv("CORTEXFOLD_SHARED_DIR");
+  if (!d) return {};
+  std::filesystem::path p = std::filesystem::path(d) / "data";
+  if (!std::filesystem::is_directory(p)) return {};
+  return p;
+}
+
+/// Path of one shared data file, or empty when ../shared is absent.
+inline std::string shared_file(const std::string& name) {
+  auto dir = shared_data_dir();
+  if (dir.empty() || !std::filesystem::exists(dir / name)) return {};
+  return (dir / name).string();
+}
+
+/// The repository's tests/data folder.
+inline std::filesystem::path test_data_dir() {
+  const char* d = std::getenv("CORTEXFOLD_SOURCE_DIR");
+  return std::filesystem::path(d ? d : ".") / "tests" / "data";
+}
+
+/// A fresh scratch folder under the build tree (removed at the start, not at the end, so a
+/// failing test leaves its files to look at).
+inline std::filesystem::path scratch_dir(const std::string& name) {
+  const char* b = std::getenv("CORTEXFOLD_BINARY_DIR");
+  std::filesystem::path p = std::filesystem::path(b ? b : ".") / "test-scratch" / name;
+  std::filesystem::remove_all(p);
+  std::filesystem::create_directories(p);
+  return p;
+}
+
+}  // namespace cf::test
+
+/// Skips the current test with a clear message when a shared data file is absent.
+#define CF_REQUIRE_SHARED(var, name)                                                         \
+  const std::string var = ::cf::test::shared_file(name);                                     \
+  if (var.empty()) {                                                                         \
+    GTEST_SKIP() << "../shared/data/" << (name)                                               \
+                 << " is absent (set CORTEXFOLD_SHARED_DIR to the shared folder to run this)"; \
+  }
