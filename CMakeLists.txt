@@ -69,14 +69,13 @@ include(cmake/cortexfold_helpers.cmake)
 # kernels/: the explicit solver only (no I/O, no CLI, no HDF5). Never includes host/.
 cortexfold_add_library(cortexfold_kernels kernels
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
-target_include_directories(cortexfold_kernels PUBLIC ${CMAKE_SOURCE_DIR})
 
 # host/: one static library per folder, in dependency order.
 cortexfold_add_library(cortexfold_core host/core
   PUBLIC cortexfold_kernels fmt::fmt spdlog::spdlog nlohmann_json::nlohmann_json)
 target_include_directories(cortexfold_core PUBLIC ${CMAKE_BINARY_DIR}/generated)
 cortexfold_add_library(cortexfold_mesh host/mesh PUBLIC cortexfold_core nanoflann::nanoflann)
-cortexfold_add_library(cortexfold_io host/io PUBLIC cortexfold_mesh)
+cortexfold_add_library(cortexfold_io host/io PUBLIC cortexfold_mesh PRIVATE z)  # zlib: GIFTI GZipBase64Binary
 cortexfold_add_library(cortexfold_gen host/gen PUBLIC cortexfold_mesh PRIVATE cortexfold_gmsh)
 cortexfold_add_library(cortexfold_output host/output
   PUBLIC cortexfold_mesh HDF5::HDF5 tomlplusplus::tomlplusplus)

@@ -9,12 +9,26 @@
 //
 // Arrays are row-major; `dims` gives the shape, e.g. {n, 3} for positions. Dataset paths are
 // absolute ("/mesh/nodes"); intermediate groups are created as needed.
+//
+// Thread-safety: none. Debian's libhdf5 is built without --enable-threadsafe, so every HDF5
+// call (through any File) must be made from one thread at a time; cortexfold makes them from
+// the main thread only, outside OpenMP regions.
+//
+// Storage (docs/hdf5-schema.md): arrays larger than 64 KiB are chunked with shuffle + deflate
+// (level 4), smaller ones contiguous; strings are scalar variable-length UTF-8. HDF5's
+// automatic error-stack printing is turned off; failures become IoError (writes, including
+// ENOSPC / `ulimit -f`, detected from H5Dwrite/H5Dclose/H5Fflush/H5Fclose return codes) or
+// DataError (missing or mistyped objects when reading), naming the file, the operation and the
+// object.
 #include <hdf5.h>
 
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <memory>
 #include <vector>
+
+#include "host/core/atomic_file.hpp"
 
 namespace cf::h5 {
 
@@ -76,6 +90,9 @@ class File {
   hid_t fid_ = -1;
   std::filesystem::path final_, tmp_;
   bool writable_ = false, committed_ = false, in_place_ = false;
+  // Added by the output engineer: owns the temporary sibling (removed on destruction without
+  // commit(); fsync + rename on commit()). Null for read-only files.
+  std::unique_ptr<AtomicOutput> atomic_;
 };
 
 }  // namespace cf::h5

@@ -1,0 +1,151 @@
+#pragma once
+// Internal helpers shared by the readers and writers of host/io (not part of the public API):
+// whole-file loading, a line/token scanner that keeps line numbers, number parsing with
+// std::from_chars on tokens of any length (never fixed-size buffers: the reference codes read
+// 10-byte tokens and silently corrupt longer ones), base64, and a minimal XML scanner.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "host/core/error.hpp"
+#include "host/io/mesh_io.hpp"
+#include "host/io/mesh_source_info.hpp"
+#include "host/mesh/tet_mesh.hpp"
+
+namespace cf::io_detail {
+
+/// The whole file as bytes. Throws IoError naming the path when it cannot be opened/read.
+std::string read_whole_file(const std::string& path);
+
+/// Lowercase copy of an extension-like string.
+std::string to_lower(std::string_view s);
+
+/// True when `path` ends with `suffix` (case-insensitive).
+bool ends_with_ci(const std::string& path, std::string_view suffix);
+
+/// Line-oriented scanner over a text buffer. Accepts LF and CRLF line ends. Lines that are
+/// blank (or, when `comment` != 0, start with `comment` after leading blanks) are skipped by
+/// next_line(). Tokens are whitespace-separated views into the buffer.
+class LineReader {
+ public:
+  LineReader(std::string_view data, std::string file, char comment = 0);
+  /// Advances to the next non-blank line; false at end of data.
+  bool next_line();
+  const std::vector<std::string_view>& tokens() const { return tokens_; }
+  std::string_view raw_line() const { return raw_; }
+  long line() const { return line_; }
+  /// Bytes not yet consumed (used to refuse counts that cannot fit in the rest of the file
+  /// before allocating).
+  std::size_t remaining_bytes() const { return data_.size() - pos_; }
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string_view data_;
+  std::string file_;
+  char comment_;
+  std::size_t pos_ = 0;
+  long line_ = 0;  ///< 1-based number of the current line (0 before the first)
+  std::string_view raw_;
+  std::vector<std::string_view> tokens_;
+};
+
+/// Free-format token scanner (Medit, OFF headers, XML ASCII payloads): whitespace-separated
+/// tokens with the 1-based line of each; `comment` starts a comment to end of line.
+class TokenReader {
+ public:
+  TokenReader(std::string_view data, std::string file, char comment = 0, long first_line = 1);
+  /// Next token; false at end. line() is the line of the returned token.
+  bool next(std::string_view& tok);
+  long line() const { return tok_line_; }
+  /// Line of the current read position (after the last token).
+  long position_line() const { return line_; }
+  std::size_t remaining_bytes() const { return data_.size() - pos_; }
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string_view data_;
+  std::string file_;
+  char comment_;
+  std::size_t pos_ = 0;
+  long line_;
+  long tok_line_ = 0;
+};
+
+/// Parses a whole token as a double (a leading '+' is allowed; "nan"/"inf" parse and are
+/// returned as such). Throws DataError "bad-number" naming file:line and `what` when the
+/// token is not entirely a number (e.g. "1.2.3").
+double parse_double(std::string_view tok, const std::string& file, long line, std::string_view what);
+
+/// parse_double that also refuses NaN/Inf (kind "nan-coordinate").
+double parse_coordinate(std::string_view tok, const std::string& file, long line,
+                        std::string_view what);
+
+/// Parses a whole token as an integer; "bad-number" otherwise.
+long long parse_int(std::string_view tok, const std::string& file, long line, std::string_view what);
+
+/// Parses a declared entity count: an integer >= 0 and <= kMaxMeshEntities ("too-large"
+/// otherwise), and small enough that `count * min_bytes_each <= remaining` ("truncated":
+/// the file cannot possibly hold that many). Checked before anything is allocated.
+long long parse_count(std::string_view tok, const std::string& file, long line, std::string_view what,
+                      std::size_t remaining, std::size_t min_bytes_each);
+
+/// Same checks for a count that was read from binary data.
+void check_count(long long n, const std::string& file, long line, std::string_view what,
+                 std::size_t remaining, std::size_t min_bytes_each);
+
+/// Base64 (RFC 4648, standard alphabet, '=' padding). Hand-written: no base64 library is in
+/// the dependency list and the algorithm is a few lines. Decoding skips whitespace and throws
+/// DataError "bad-format" (file:line) on any other character outside the alphabet.
+std::string base64_encode(const void* data, std::size_t n);
+std::string base64_decode(std::string_view text, const std::string& file, long line);
+
+/// zlib/gzip inflate (GIFTI GZipBase64Binary). `expected` is the exact decompressed size.
+std::string inflate_exact(std::string_view compressed, std::size_t expected, const std::string& file,
+                          long line);
+
+/// A minimal XML scanner for VTU and GIFTI. Hand-written because no XML library is in the
+/// dependency list; it handles exactly what those formats use: <?..?> declarations,
+/// <!DOCTYPE ..>, <!-- comments -->, start/end/empty tags with quoted attributes (the five
+/// predefined entities decoded), text and <![CDATA[..]]> content. No namespaces, no DTD
+/// processing, no external entities.
+struct XmlElement {
+  std::string name;
+  std::vector<std::pair<std::string, std::string>> attrs;
+  long line = 0;                 ///< line of the start tag
+  std::string text;              ///< concatenated direct text/CDATA content (raw, untrimmed)
+  long text_line = 0;            ///< line where the text content starts
+  std::vector<XmlElement> children;
+  /// Attribute value or nullptr.
+  const std::string* attr(std::string_view key) const;
+  /// Direct children named `n`.
+  std::vector<const XmlElement*> children_named(std::string_view n) const;
+  const XmlElement* child(std::string_view n) const;
+};
+
+/// Parses a whole document into its root element. Throws DataError "bad-format" (file:line)
+/// on malformed markup, "empty" on an empty file, "truncated" on unclosed elements.
+XmlElement parse_xml(std::string_view data, const std::string& file);
+
+/// Reorders/filters the triangles a volume-mesh file lists (Medit, Gmsh, VTU) before they are
+/// kept in TetMesh::file_triangles: those formats may also list internal interfaces between
+/// sub-domains (faces shared by two tets); those are dropped so the remaining list can be
+/// compared with the derived boundary. O((T + B) log(T + B)).
+MatX3i drop_interface_triangles(const MatX4i& tets, const std::vector<std::array<index_t, 3>>& tris);
+
+/// read_tet_mesh that also returns the provenance (mesh_io.cpp).
+TetMesh read_tet_mesh_with_info(const std::string& path, MeshFormat fmt, MeshSourceInfo& info);
+
+/// Per-format parsers (data = the whole file; `file` = path for messages).
+TetMesh parse_netgen(std::string_view data, const std::string& file, MeshSourceInfo& info);
+TetMesh parse_medit(std::string_view data, const std::string& file, MeshSourceInfo& info);
+TetMesh parse_gmsh(std::string_view data, const std::string& file, MeshSourceInfo& info);
+TetMesh parse_vtu(std::string_view data, const std::string& file, MeshSourceInfo& info);
+
+/// Appends "%.17g" of x (shortest round-trip formatting would also do; %.17g is what the
+/// Netgen writer promises).
+void append_g17(std::string& out, double x);
+
+}  // namespace cf::io_detail

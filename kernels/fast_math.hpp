@@ -1,0 +1,64 @@
+#pragma once
+// Branch-free elementary functions that GCC can vectorise inside `#pragma omp simd` loops.
+// Why hand-rolled: glibc's vector math (libmvec) is only used under -ffast-math, which this
+// project forbids (bitwise determinism, IEEE semantics), so std::exp / std::cbrt in a simd loop
+// would block vectorisation of the whole element kernel. Both functions are deterministic
+// (same bits for the same input on every thread and code path) and accurate to a few ulp,
+// which is all the model needs: they enter only smooth constitutive/growth expressions.
+#include <cstdint>
+#include <cstring>
+
+#include "kernels/types.hpp"
+
+namespace cf {
+
+/// exp(x) for x in [-700, 700] (clamped outside), relative error < 1e-15.
+/// Cody-Waite reduction x = n ln2 + r, |r| <= ln2/2, degree-13 Taylor polynomial for e^r,
+/// 2^n built from the exponent bits.
+#pragma omp declare simd notinbranch
+inline real_t exp_vec(real_t x) {
+  x = x < -700.0 ? -700.0 : (x > 700.0 ? 700.0 : x);
+  constexpr real_t kLog2e = 1.4426950408889634074;
+  constexpr real_t kLn2Hi = 6.93147180369123816490e-01;
+  constexpr real_t kLn2Lo = 1.90821492927058770002e-10;
+  constexpr real_t kShift = 6755399441055744.0;  // 1.5 * 2^52: adding it rounds to an integer
+  const real_t nf = (x * kLog2e + kShift) - kShift;
+  const real_t r = (x - nf * kLn2Hi) - nf * kLn2Lo;
+  real_t p = 1.0 / 6227020800.0;  // 1/13!
+  p = p * r + 1.0 / 479001600.0;
+  p = p * r + 1.0 / 39916800.0;
+  p = p * r + 1.0 / 3628800.0;
+  p = p * r + 1.0 / 362880.0;
+  p = p * r + 1.0 / 40320.0;
+  p = p * r + 1.0 / 5040.0;
+  p = p * r + 1.0 / 720.0;
+  p = p * r + 1.0 / 120.0;
+  p = p * r + 1.0 / 24.0;
+  p = p * r + 1.0 / 6.0;
+  p = p * r + 0.5;
+  p = p * r + 1.0;
+  p = p * r + 1.0;
+  const std::int64_t n = static_cast<std::int64_t>(nf);
+  const std::uint64_t bits = static_cast<std::uint64_t>(n + 1023) << 52;
+  real_t scale;
+  std::memcpy(&scale, &bits, sizeof scale);
+  return p * scale;
+}
+
+/// x^(-1/3) for finite x > 0 (normal range), relative error ~1 ulp.
+/// Initial guess from the exponent bits (error < 10%), then 5 Newton steps on y^-3 = x,
+/// y <- y (4 - x y^3) / 3, which converge quadratically and need no division.
+#pragma omp declare simd notinbranch
+inline real_t inv_cbrt_vec(real_t x) {
+  std::uint64_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  // bits(x^-1/3) ~ 4/3 * bits(1.0) - bits(x)/3; the constant is 4/3 * 0x3FF0000000000000.
+  bits = 0x553EF0FF289DD796ULL - bits / 3;
+  real_t y;
+  std::memcpy(&y, &bits, sizeof y);
+  constexpr real_t kThird = 1.0 / 3.0;
+  for (int it = 0; it < 5; ++it) y = y * (4.0 - x * y * y * y) * kThird;
+  return y;
+}
+
+}  // namespace cf
