@@ -61,7 +61,10 @@ configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/cortexfold/ver
 # ---------------------------------------------------------------- project-code warnings
 add_library(cortexfold_warnings INTERFACE)
 target_compile_options(cortexfold_warnings INTERFACE -Wall -Wextra -Wshadow
-                       $<$<BOOL:${CORTEXFOLD_WERROR}>:-Werror>)
+                       $<$<BOOL:${CORTEXFOLD_WERROR}>:-Werror>
+                       # GCC 12 reports -Wrestrict inside libstdc++'s std::string operator+ at -O3
+                       # (GCC bug 105651, a false positive fixed in GCC 13).
+                       $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
 include(cmake/cortexfold_helpers.cmake)
 
@@ -72,7 +75,7 @@ cortexfold_add_library(cortexfold_kernels kernels
 
 # host/: one static library per folder, in dependency order.
 cortexfold_add_library(cortexfold_core host/core
-  PUBLIC cortexfold_kernels fmt::fmt spdlog::spdlog nlohmann_json::nlohmann_json)
+  PUBLIC cortexfold_kernels fmt::fmt spdlog::spdlog nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
 target_include_directories(cortexfold_core PUBLIC ${CMAKE_BINARY_DIR}/generated)
 cortexfold_add_library(cortexfold_mesh host/mesh PUBLIC cortexfold_core nanoflann::nanoflann)
 cortexfold_add_library(cortexfold_io host/io PUBLIC cortexfold_mesh PRIVATE z)  # zlib: GIFTI GZipBase64Binary

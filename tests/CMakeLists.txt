@@ -16,6 +16,7 @@ cortexfold_add_test_dir(study cortexfold_study)
 
 # Command-line tests: shell/python scripts in tests/cli/*.sh run against the built binary.
 file(GLOB cli_scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+list(FILTER cli_scripts EXCLUDE REGEX "/common\\.sh$")
 foreach(script ${cli_scripts})
   get_filename_component(stem ${script} NAME_WE)
   add_test(NAME cli.${stem} COMMAND bash ${script} $<TARGET_FILE:cortexfold>)
