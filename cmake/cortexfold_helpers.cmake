@@ -16,12 +16,15 @@ function(cortexfold_add_library name dir)
 endfunction()
 
 # cortexfold_add_test_dir(COMPONENT LIBS...)
-# tests/COMPONENT/*.cpp -> test_COMPONENT (fast, label "fast;COMPONENT");
-# tests/COMPONENT/slow/*.cpp -> test_COMPONENT_slow (label "slow;COMPONENT").
+# tests/COMPONENT/*.cpp -> test_COMPONENT (label "fast");
+# tests/COMPONENT/slow/*.cpp -> test_COMPONENT_slow (label "slow").
 # Each GoogleTest case becomes its own ctest test, run with OMP_NUM_THREADS=2.
 function(cortexfold_add_test_dir comp)
   set(libs ${ARGN})
-  set(env "OMP_NUM_THREADS=2;CORTEXFOLD_SHARED_DIR=${CORTEXFOLD_SHARED_DIR};CORTEXFOLD_SOURCE_DIR=${CMAKE_SOURCE_DIR};CORTEXFOLD_BINARY_DIR=${CMAKE_BINARY_DIR}")
+  # Only one variable here: gtest_discover_tests (CMake 3.25) splits a list-valued ENVIRONMENT
+  # into separate arguments. The data/source/build folders are compiled into the tests instead
+  # (cortexfold/version.hpp; tests/testutil.hpp reads the environment first).
+  set(env "OMP_NUM_THREADS=2")
   foreach(kind fast slow)
     if(kind STREQUAL fast)
       file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${comp}/*.cpp)
@@ -35,7 +38,7 @@ function(cortexfold_add_test_dir comp)
       target_link_libraries(${exe} PRIVATE ${libs} cortexfold_testutil GTest::gtest_main GTest::gmock
                             cortexfold_warnings)
       gtest_discover_tests(${exe} DISCOVERY_TIMEOUT 60
-        PROPERTIES ENVIRONMENT "${env}" LABELS "${kind};${comp}")
+        PROPERTIES ENVIRONMENT "${env}" LABELS "${kind}")  # one label: see above
     endif()
   endforeach()
 endfunction()

@@ -6,13 +6,15 @@
 #include <filesystem>
 #include <string>
 
+#include "cortexfold/version.hpp"
+
 namespace cf::test {
 
 /// Folder of the read-only shared data (../shared/data next to the repository), from the
 /// CORTEXFOLD_SHARED_DIR environment variable that ctest sets. Empty when absent.
 inline std::filesystem::path shared_data_dir() {
   const char* d = std::getenv("CORTEXFOLD_SHARED_DIR");
-  if (!d) return {};
+  if (!d) d = cf::kSharedDir;  // configured as <source>/../shared
   std::filesystem::path p = std::filesystem::path(d) / "data";
   if (!std::filesystem::is_directory(p)) return {};
   return p;
@@ -28,14 +30,14 @@ inline std::string shared_file(const std::string& name) {
 /// The repository's tests/data folder.
 inline std::filesystem::path test_data_dir() {
   const char* d = std::getenv("CORTEXFOLD_SOURCE_DIR");
-  return std::filesystem::path(d ? d : ".") / "tests" / "data";
+  return std::filesystem::path(d ? d : cf::kSourceDir) / "tests" / "data";
 }
 
 /// A fresh scratch folder under the build tree (removed at the start, not at the end, so a
 /// failing test leaves its files to look at).
 inline std::filesystem::path scratch_dir(const std::string& name) {
   const char* b = std::getenv("CORTEXFOLD_BINARY_DIR");
-  std::filesystem::path p = std::filesystem::path(b ? b : ".") / "test-scratch" / name;
+  std::filesystem::path p = std::filesystem::path(b ? b : cf::kBinaryDir) / "test-scratch" / name;
   std::filesystem::remove_all(p);
   std::filesystem::create_directories(p);
   return p;

@@ -1,11 +1,297 @@
-// Placeholder registration until the 'compare' command lands; it says so and exits 2.
+// `cortexfold compare A B`: the spectral comparison of two closed surfaces (analysis.md,
+// docs/analysis-pipeline.md): curvature texture, heat smoothing, Laplace-Beltrami spherical
+// maps, resampling, Pearson correlations both ways. Prints the correlations, the chosen
+// eigenfunctions and the map quality; optional HDF5 (--out), VTU (--vtu) and GIFTI (--gifti)
+// outputs. Exit 0 when the comparison status is OK, 1 otherwise (after writing the outputs,
+// so a failed map can be inspected), 2 for bad options.
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "host/analysis/compare.hpp"
+#include "host/analysis/smoothing.hpp"
 #include "host/cli/commands.hpp"
+#include "host/core/atomic_file.hpp"
 #include "host/core/error.hpp"
+#include "host/io/surface_io.hpp"
+#include "host/output/h5file.hpp"
+#include "host/output/schema.hpp"
 
 namespace cf::cli {
-void register_compare(CLI::App& app) {
-  auto* sub = app.add_subcommand("compare", "(not available in this build yet)");
-  sub->allow_extras();
-  sub->callback([] { throw UsageError("'cortexfold compare' is not available in this build yet"); });
+namespace {
+
+using namespace cf::analysis;
+
+struct CompareCli {
+  std::string a, b;
+  std::string texture = "A2";
+  double smooth_time = -1;
+  int smooth_steps = 10;
+  int eigenpairs = 10;
+  std::string mass = "consistent";
+  double max_flipped = 0;
+  std::string out, vtu, gifti;
+};
+
+std::vector<double> to_vec(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+std::vector<double> to_rowmajor(const Eigen::MatrixXd& m) {
+  std::vector<double> r(static_cast<size_t>(m.size()));
+  for (Eigen::Index i = 0; i < m.rows(); ++i)
+    for (Eigen::Index j = 0; j < m.cols(); ++j) r[static_cast<size_t>(i * m.cols() + j)] = m(i, j);
+  return r;
 }
+
+// A triangle-surface VTU (ASCII, cell type 5) with per-vertex scalar and 3-vector fields.
+// host/io/vtu.hpp writes tetrahedral meshes only, so the few lines of XML are written here.
+void write_surface_vtu(const SurfaceMesh& s, const std::string& path,
+                       const std::vector<std::pair<std::string, Eigen::VectorXd>>& scalars,
+                       const std::vector<std::pair<std::string, MatX3r>>& vectors) {
+  write_file_atomically(path, [&](std::ostream& o) {
+    const Eigen::Index nv = s.V.rows(), nf = s.F.rows();
+    o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
+      << "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" << nv << "\" NumberOfCells=\"" << nf << "\">\n";
+    o << "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+    for (Eigen::Index i = 0; i < nv; ++i) o << fmt::format("{:.17g} {:.17g} {:.17g}\n", s.V(i, 0), s.V(i, 1), s.V(i, 2));
+    o << "</DataArray></Points>\n<Cells>\n<DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n";
+    for (Eigen::Index f = 0; f < nf; ++f) o << s.F(f, 0) << ' ' << s.F(f, 1) << ' ' << s.F(f, 2) << '\n';
+    o << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+    for (Eigen::Index f = 0; f < nf; ++f) o << 3 * (f + 1) << '\n';
+    o << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
+    for (Eigen::Index f = 0; f < nf; ++f) o << "5\n";
+    o << "</DataArray>\n</Cells>\n<PointData>\n";
+    for (const auto& [name, v] : scalars) {
+      if (v.size() != nv) continue;
+      o << "<DataArray type=\"Float64\" Name=\"" << name << "\" format=\"ascii\">\n";
+      for (Eigen::Index i = 0; i < nv; ++i) o << fmt::format("{:.17g}\n", v[i]);
+      o << "</DataArray>\n";
+    }
+    for (const auto& [name, m] : vectors) {
+      if (m.rows() != nv) continue;
+      o << "<DataArray type=\"Float64\" Name=\"" << name << "\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+      for (Eigen::Index i = 0; i < nv; ++i) o << fmt::format("{:.17g} {:.17g} {:.17g}\n", m(i, 0), m(i, 1), m(i, 2));
+      o << "</DataArray>\n";
+    }
+    o << "</PointData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+  });
+}
+
+std::vector<std::pair<std::string, Eigen::VectorXd>> vertex_fields(const SurfaceAnalysis& r,
+                                                                   const Eigen::VectorXd& other_resampled) {
+  std::vector<std::pair<std::string, Eigen::VectorXd>> f = {
+      {"A1", r.a1}, {"A1_curv", r.a1_curvature}, {"A2", r.a2}, {"texture_smoothed", r.texture}};
+  if (other_resampled.size() == r.texture.size()) f.emplace_back("other_texture_resampled", other_resampled);
+  if (r.selection.aligned.cols() > 0)
+    for (Eigen::Index k = 1; k < r.selection.aligned.cols(); ++k)
+      f.emplace_back(fmt::format("u{}", k), r.selection.aligned.col(k));
+  return f;
+}
+
+void write_h5_surface(h5::File& f, const std::string& g, const SurfaceMesh& s, const SurfaceAnalysis& r,
+                      const CompareOptions& opt, double T) {
+  const hsize_t nv = static_cast<hsize_t>(s.V.rows());
+  f.create_group(g);
+  f.set_attr(g, "source", s.source);
+  f.set_attr(g, "status", r.status);
+  f.set_attr(g, "area", r.shape.area);
+  f.set_attr(g, "volume", r.shape.volume);
+  f.set_attr(g, "hull_area", r.shape.hull_area);
+  f.set_attr(g, "gyrification_index", r.shape.gyrification_index);
+  f.set_attr(g, "degenerate_triangles", static_cast<std::int64_t>(r.check.degenerate_faces));
+  f.set_attr(g, "clamped_triangles", static_cast<std::int64_t>(r.clamped_faces));
+  f.write(g + "/textures/A1", to_vec(r.a1), {nv});
+  f.write(g + "/textures/A1_curv", to_vec(r.a1_curvature), {nv});
+  f.write(g + "/textures/A2", to_vec(r.a2), {nv});
+  const std::string sm = g + "/textures/" + to_string(opt.texture) + "_smoothed";
+  f.write(sm, to_vec(r.texture), {nv});
+  f.set_attr(sm, "T", T);
+  f.set_attr(sm, "steps", static_cast<std::int64_t>(opt.smooth_steps));
+  const hsize_t k = static_cast<hsize_t>(r.eig.values.size());
+  f.write(g + "/eigen/values", to_vec(r.eig.values), {k});
+  f.write(g + "/eigen/vectors", to_rowmajor(r.eig.vectors), {nv, k});
+  f.set_attr(g + "/eigen", "mass", to_string(opt.mass));
+  f.set_attr(g + "/eigen", "shift", opt.eigen.sigma);
+  f.set_attr(g + "/eigen", "tol", opt.eigen.tol);
+  f.set_attr(g + "/eigen", "n_requested", static_cast<std::int64_t>(opt.eigen.num_pairs));
+  f.set_attr(g + "/eigen", "backend", r.eig.backend);
+  f.set_attr(g + "/eigen", "max_residual", r.eig.max_residual);
+  f.set_attr(g + "/eigen", "orthonormality_error", r.eig.orthonormality_error);
+  f.set_attr(g + "/eigen", "lambda0_ratio", r.eig.lambda0_ratio);
+  std::vector<std::int32_t> nodal(r.selection.nodal_count.begin(), r.selection.nodal_count.end());
+  f.write(g + "/sphere/nodal_domains", nodal, {static_cast<hsize_t>(nodal.size())});
+  f.write(g + "/sphere/selected", std::vector<std::int32_t>(r.selection.index.begin(), r.selection.index.end()), {3});
+  f.write(g + "/sphere/signs", std::vector<std::int32_t>(r.selection.sign.begin(), r.selection.sign.end()), {3});
+  f.write(g + "/sphere/corr", std::vector<double>(r.selection.corr.begin(), r.selection.corr.end()), {3});
+  if (r.sphere.rows() > 0)
+    f.write(g + "/sphere/coords", std::vector<double>(r.sphere.data(), r.sphere.data() + r.sphere.size()), {nv, 3});
+  f.set_attr(g + "/sphere", "status", r.selection.status);
+  f.set_attr(g + "/sphere", "flipped", static_cast<std::int64_t>(r.quality.flipped));
+  f.set_attr(g + "/sphere", "flipped_area_fraction", r.quality.flipped_area_fraction);
+  f.set_attr(g + "/sphere", "degree", r.quality.degree);
+  f.set_attr(g + "/sphere", "min_spherical_area", r.quality.min_spherical_area);
+  f.set_attr(g + "/sphere", "max_spherical_area", r.quality.max_spherical_area);
+  f.set_attr(g + "/sphere", "gate_passed", static_cast<std::int64_t>(r.gate_passed));
+}
+
+void print_surface(const char* tag, const SurfaceMesh& s, const SurfaceAnalysis& r) {
+  fmt::print("{} {}: {} vertices, {} triangles; area {:.6g}, volume {:.6g}, gyrification index {:.4f}", tag, s.source,
+             s.num_vertices(), s.num_faces(), r.shape.area, r.shape.volume, r.shape.gyrification_index);
+  if (r.check.degenerate_faces > 0) fmt::print(", {} degenerate triangles (area clamped)", r.check.degenerate_faces);
+  fmt::print("\n  eigenvalues ({}, residual {:.1e}, U^T M U - I {:.1e}):", r.eig.backend, r.eig.max_residual,
+             r.eig.orthonormality_error);
+  for (Eigen::Index k = 0; k < r.eig.values.size(); ++k) fmt::print(" {:.6g}", r.eig.values[k]);
+  fmt::print("\n  nodal domains of u1..u{}: {}\n", r.selection.nodal_count.size(), fmt::join(r.selection.nodal_count, " "));
+  if (r.selection.ok()) {
+    const char* axes = "xyz";
+    fmt::print("  chosen eigenfunctions:");
+    for (int d = 0; d < 3; ++d)
+      fmt::print(" {}: {}u{} (corr {:+.4f})", axes[d], r.selection.sign[d] < 0 ? "-" : "+", r.selection.index[d],
+                 r.selection.corr[d]);
+    fmt::print("\n  spherical map: {} flipped triangles (area fraction {:.3g}), degree {:.9f}, spherical "
+               "triangle area min {:.3g} max {:.3g} sr -> {}\n",
+               r.quality.flipped, r.quality.flipped_area_fraction, r.quality.degree, r.quality.min_spherical_area,
+               r.quality.max_spherical_area, r.gate_passed ? "passes the gate" : "FAILS the gate");
+  } else {
+    fmt::print("  no spherical map: fewer than 3 of u1..u6 have exactly 2 nodal domains (status NODAL)\n");
+  }
+  fmt::print("  status: {}\n", r.status);
+}
+
+void run_compare(const CompareCli& c) {
+  CompareOptions opt;
+  if (c.texture == "A1")
+    opt.texture = TextureKind::A1;
+  else if (c.texture == "A1curv")
+    opt.texture = TextureKind::A1Curvature;
+  else
+    opt.texture = TextureKind::A2;
+  opt.mass = c.mass == "lumped" ? MassKind::Lumped : MassKind::Consistent;
+  opt.smooth_time = c.smooth_time;
+  opt.smooth_steps = c.smooth_steps;
+  opt.eigen.num_pairs = c.eigenpairs;
+  opt.gate.max_flipped_area_fraction = c.max_flipped;
+  if (c.eigenpairs < opt.selection.last + 1)
+    throw UsageError(fmt::format("--eigenpairs {} is too few: the selection looks at u1..u{}, so at least {} are needed",
+                                 c.eigenpairs, opt.selection.last, opt.selection.last + 1));
+  for (const std::string& p : {c.out, c.vtu.empty() ? std::string() : c.vtu + "_A.vtu",
+                               c.gifti.empty() ? std::string() : c.gifti + "_A.func.gii"})
+    if (!p.empty()) check_writable(p);
+
+  SurfaceMesh A = read_surface(c.a), B = read_surface(c.b);
+  if (A.source.empty()) A.source = c.a;
+  if (B.source.empty()) B.source = c.b;
+  const CompareResult r = compare_surfaces(A, B, opt);
+
+  print_surface("A", A, r.a);
+  print_surface("B", B, r.b);
+  fmt::print("texture {} smoothed with T = {:.6g} length^2 ({} steps, smoothing length sqrt(2T) = {:.4g}), mass {}\n",
+             to_string(opt.texture), r.smooth_time, opt.smooth_steps, std::sqrt(2 * r.smooth_time), to_string(opt.mass));
+  if (r.status == "OK") {
+    fmt::print("resampling A->B: {} queries, {} fallbacks ({} walked, {} clamped); B->A: {} queries, {} fallbacks\n",
+               r.stats_ab.queries, r.stats_ab.fallbacks(), r.stats_ab.walked, r.stats_ab.clamped, r.stats_ba.queries,
+               r.stats_ba.fallbacks());
+  }
+  fmt::print("correlation A->B: plain {:.6f}, area-weighted {:.6f}\n", r.r_ab.r, r.r_ab_weighted.r);
+  fmt::print("correlation B->A: plain {:.6f}, area-weighted {:.6f}\n", r.r_ba.r, r.r_ba_weighted.r);
+  fmt::print("status: {}\n", r.status);
+
+  if (!c.out.empty()) {
+    h5::File f = h5::File::create(c.out);
+    h5::write_provenance(f, fmt::format("cortexfold compare {} {} --texture {} --smooth-time {} --eigenpairs {} --mass {}",
+                                        c.a, c.b, c.texture, c.smooth_time, c.eigenpairs, c.mass),
+                         omp_get_max_threads());
+    write_h5_surface(f, "/A", A, r.a, opt, r.smooth_time);
+    write_h5_surface(f, "/B", B, r.b, opt, r.smooth_time);
+    f.create_group("/correlation");
+    f.set_attr("/correlation", "plain_ab", r.r_ab.r);
+    f.set_attr("/correlation", "area_ab", r.r_ab_weighted.r);
+    f.set_attr("/correlation", "plain_ba", r.r_ba.r);
+    f.set_attr("/correlation", "area_ba", r.r_ba_weighted.r);
+    f.set_attr("/correlation", "texture", to_string(opt.texture));
+    f.set_attr("/correlation", "T", r.smooth_time);
+    f.set_attr("/correlation", "status", r.status);
+    if (r.a_on_b.size() > 0) {
+      f.write("/correlation/a_on_b", to_vec(r.a_on_b), {static_cast<hsize_t>(r.a_on_b.size())});
+      f.write("/correlation/b_on_a", to_vec(r.b_on_a), {static_cast<hsize_t>(r.b_on_a.size())});
+      f.set_attr("/correlation", "fallbacks_ab", static_cast<std::int64_t>(r.stats_ab.fallbacks()));
+      f.set_attr("/correlation", "fallbacks_ba", static_cast<std::int64_t>(r.stats_ba.fallbacks()));
+    }
+    f.set_attr("/", "status", r.status);
+    f.commit();
+    fmt::print("wrote {}\n", c.out);
+  }
+  if (!c.vtu.empty()) {
+    for (int side = 0; side < 2; ++side) {
+      const SurfaceMesh& s = side == 0 ? A : B;
+      const SurfaceAnalysis& sa = side == 0 ? r.a : r.b;
+      const std::string path = c.vtu + (side == 0 ? "_A.vtu" : "_B.vtu");
+      std::vector<std::pair<std::string, MatX3r>> vec;
+      if (sa.sphere.rows() > 0) vec.emplace_back("sphere", sa.sphere);
+      write_surface_vtu(s, path, vertex_fields(sa, side == 0 ? r.b_on_a : r.a_on_b), vec);
+      fmt::print("wrote {}\n", path);
+    }
+  }
+  if (!c.gifti.empty()) {
+    for (int side = 0; side < 2; ++side) {
+      const SurfaceAnalysis& sa = side == 0 ? r.a : r.b;
+      std::vector<SurfaceTexture> tex;
+      for (const auto& [name, v] : vertex_fields(sa, side == 0 ? r.b_on_a : r.a_on_b))
+        tex.push_back({name, std::vector<double>(v.data(), v.data() + v.size())});
+      const std::string path = c.gifti + (side == 0 ? "_A.func.gii" : "_B.func.gii");
+      write_gifti_textures(tex, path);
+      fmt::print("wrote {}\n", path);
+    }
+  }
+  if (r.status != "OK")
+    throw NumericalError("comparison status " + r.status +
+                         ": the correlations are undefined (see the per-surface status above; NODAL: fewer than three "
+                         "of u1..u6 have two nodal domains; GATE: the spherical map is not bijective, raise "
+                         "--max-flipped-fraction to accept it; EIGEN: an eigen post-check failed)");
+}
+
+}  // namespace
+
+void register_compare(CLI::App& app) {
+  auto opts = std::make_shared<CompareCli>();
+  auto* sub = app.add_subcommand("compare", "compare two closed surfaces by spectral spherical maps and curvature "
+                                            "correlation (prints correlations, chosen eigenfunctions, map quality)");
+  sub->add_option("A", opts->a, "first surface (OFF, STL, PLY, GIFTI, or the surface of a .mesh/.msh/.vtu)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sub->add_option("B", opts->b, "second surface")->required()->check(CLI::ExistingFile);
+  sub->add_option("--texture", opts->texture,
+                  "curvature texture: A1 (normal-edge angle, radians), A1curv (2 sin(A1)/h), A2 (cotangent mean "
+                  "curvature)")
+      ->check(CLI::IsMember({"A1", "A1curv", "A2"}))
+      ->capture_default_str();
+  sub->add_option("--smooth-time", opts->smooth_time,
+                  "heat-smoothing total time T in length^2 of the inputs (0: none; default: 5e-4 * area(A) / 4pi)");
+  sub->add_option("--smooth-steps", opts->smooth_steps, "implicit Euler steps of the smoothing")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  sub->add_option("--eigenpairs", opts->eigenpairs, "Laplace-Beltrami eigenpairs to compute (>= 7)")
+      ->check(CLI::Range(7, 500))
+      ->capture_default_str();
+  sub->add_option("--mass", opts->mass, "mass matrix of smoothing and eigenproblem")
+      ->check(CLI::IsMember({"consistent", "lumped"}))
+      ->capture_default_str();
+  sub->add_option("--max-flipped-fraction", opts->max_flipped,
+                  "map gate: largest accepted area fraction of flipped triangles (0: bijective maps only)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  sub->add_option("--out", opts->out, "HDF5 file with textures, eigenpairs, maps and correlations");
+  sub->add_option("--vtu", opts->vtu, "write PREFIX_A.vtu and PREFIX_B.vtu (textures, eigenfunctions, sphere map)");
+  sub->add_option("--gifti", opts->gifti, "write PREFIX_A.func.gii and PREFIX_B.func.gii (the same fields)");
+  sub->callback([opts] {
+    if (opts->smooth_time < 0 && opts->smooth_time != -1)
+      throw UsageError(fmt::format("--smooth-time {} is negative (use 0 for no smoothing)", opts->smooth_time));
+    run_compare(*opts);
+  });
+}
+
 }  // namespace cf::cli

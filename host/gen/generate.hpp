@@ -22,13 +22,66 @@ struct EllipsoidSpec {
   int optimize = 1;      ///< gmsh Mesh.Optimize
   int threads = 0;       ///< gmsh General.NumThreads (0 = OMP default)
   unsigned seed = 0;     ///< recorded; gmsh is deterministic for a given input and thread count
+  // --- added by the generation engineer
+  bool verbose = false;  ///< let gmsh print its log to the terminal (General.Terminal = 1)
 };
 
+/// Throws UsageError naming the EllipsoidSpec field when a value is unusable: non-positive or
+/// non-finite axes, h <= 0 or h > the smallest semi-axis, graded (h_core > h) with a negative
+/// fine_depth or a non-positive grade_width, unknown algorithm3d (HXT 10 and Delaunay 1 are
+/// tested), negative threads.
+void check_ellipsoid_spec(const EllipsoidSpec& spec);
+
 /// Generates an ellipsoid tet mesh (validated, positive tets, no file_triangles).
+/// Geometry: OpenCASCADE unit sphere dilated by (a, b, c) about the origin, so the surface nodes
+/// lie on x^2/a^2 + y^2/b^2 + z^2/c^2 = 1 (to OCC precision). Nodes that gmsh leaves outside
+/// every tet (none seen, but the OCC sphere's pole/seam points may be) are dropped and the rest
+/// renumbered in gmsh node-tag order; tets keep gmsh's order. tet_domain = 1,
+/// node_input_id / tet_input_id = identity, source = "gmsh ellipsoid a=... h=...".
+/// Calls check_ellipsoid_spec first. gmsh failures -> NumericalError with gmsh's message.
+///
+/// Measured with gmsh 4.8.4 (generation engineer, see tests/gen):
+/// - Sizes: the surface triangles have mean edge ~h (0.98 h), but HXT fills the interior with
+///   tets of mean edge ~1.4 h (69.6k tets for semi-axes 1, 0.8, 0.65 at h = 0.05; a regular-tet
+///   packing would need ~150k). Delaunay (1) gives ~15 % more tets, mean edge ~1.33 h.
+/// - Determinism: Delaunay (1) gives bit-identical meshes run after run, in one process or
+///   across processes. HXT (10) does NOT, even at one thread: its output depends on heap
+///   addresses (identical only with ASLR off, `setarch -R`), and at 2 threads also on thread
+///   timing. The seed comment above does not hold for HXT; store the mesh file when a study
+///   must be reproducible, or use algorithm3d = 1.
+/// - HXT at >= 2 threads sometimes duplicates a node (bit-identical coordinates, two tags); these
+///   are merged here, and the boundary is then checked to be exactly gmsh's surface mesh
+///   (NumericalError "internal cracks" otherwise).
 TetMesh generate_ellipsoid(const EllipsoidSpec& spec);
 
 /// Tet mesh of the volume bounded by a closed triangle surface, target edge length h
 /// (h <= 0: keep the surface triangles as they are and let gmsh size the interior).
 TetMesh mesh_surface_interior(const SurfaceMesh& surface, double h, int algorithm3d = 10);
+
+/// Options of mesh_surface_interior (added by the generation engineer).
+struct SurfaceMeshingOptions {
+  /// Target edge length. h <= 0: the input triangles become the boundary of the tet mesh
+  /// unchanged (every surface vertex is a node) and gmsh grades the interior from the boundary
+  /// edge lengths. h > 0: the surface is remeshed at size h (gmsh classifySurfaces with
+  /// `feature_angle_deg`, createGeometry = one reparametrisable discrete patch per piece) and
+  /// the interior is meshed at size h; the new surface approximates the input's piecewise-linear
+  /// shape (its nodes lie on the input triangles).
+  double h = 0.0;
+  double feature_angle_deg = 40.0;  ///< classifySurfaces angle (only for h > 0)
+  int algorithm3d = 10;             ///< 10 = HXT, 1 = Delaunay
+  int optimize = 1;                 ///< gmsh Mesh.Optimize
+  int threads = 0;                  ///< gmsh General.NumThreads (0 = OMP default)
+  bool verbose = false;             ///< gmsh log to the terminal
+};
+
+/// As above with all options. Checks first (DataError naming surface.source): at least 4
+/// vertices and faces, finite coordinates, indices in range, a closed oriented 2-manifold
+/// (check_closed_oriented_manifold). When gmsh cannot build the volume mesh, throws
+/// DataError kind "self-intersection" (gmsh's boundary recovery found a segment crossing a
+/// facet; the message gives the point when gmsh reports it) or "mesh-failed" (other gmsh
+/// errors, message quoted). The result is validated (positive tets, no unused nodes: input
+/// vertices that end up in no tet are dropped, the rest renumbered in gmsh node-tag order,
+/// which for h <= 0 is the input vertex order followed by the new interior nodes).
+TetMesh mesh_surface_interior(const SurfaceMesh& surface, const SurfaceMeshingOptions& opt);
 
 }  // namespace cf

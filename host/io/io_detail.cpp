@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <tuple>
 
 namespace cf::io_detail {
@@ -326,7 +327,10 @@ class XmlParser {
   }
 
  private:
-  [[noreturn]] void fail(const std::string& msg) { throw_data_error("bad-format", file_, line_, msg); }
+  [[noreturn]] void fail(const std::string& msg) {
+    if (pos_ >= d_.size()) throw_data_error("truncated", file_, line_, "file ends inside XML markup (" + msg + ")");
+    throw_data_error("bad-format", file_, line_, msg);
+  }
 
   void advance(std::size_t n) {
     for (std::size_t k = 0; k < n && pos_ < d_.size(); ++k, ++pos_)
@@ -425,9 +429,9 @@ class XmlParser {
       advance(e + 1 - pos_);
       el.attrs.emplace_back(std::move(key), std::move(val));
     }
-    // Content.
+    // Content. text_line is the line where the content starts, so a scanner that counts the
+    // newlines of `text` from there gets exact lines (VTU/GIFTI data has no child markup).
     el.text_line = line_;
-    bool have_text_line = false;
     for (;;) {
       if (pos_ >= d_.size()) {
         throw_data_error("truncated", file_, line_,
@@ -450,7 +454,6 @@ class XmlParser {
         advance(9);
         std::size_t e = d_.find("]]>", pos_);
         if (e == std::string_view::npos) throw_data_error("truncated", file_, line_, "unterminated CDATA section");
-        if (!have_text_line) { el.text_line = line_; have_text_line = true; }
         el.text.append(d_.substr(pos_, e - pos_));
         advance(e + 3 - pos_);
       } else if (starts("<!--")) {
@@ -463,16 +466,6 @@ class XmlParser {
         std::size_t e = d_.find('<', pos_);
         if (e == std::string_view::npos) e = d_.size();
         std::string_view chunk = d_.substr(pos_, e - pos_);
-        if (!have_text_line) {
-          // Line of the first non-blank character.
-          long l = line_;
-          for (char c : chunk) {
-            if (c == '\n') ++l;
-            else if (!is_space(c)) break;
-          }
-          bool blank = std::all_of(chunk.begin(), chunk.end(), is_space);
-          if (!blank) { el.text_line = l; have_text_line = true; }
-        }
         if (chunk.find('&') != std::string_view::npos) el.text += decode_entities(chunk);
         else el.text.append(chunk);
         advance(e - pos_);
@@ -526,6 +519,72 @@ void append_g17(std::string& out, double x) {
   char buf[32];
   int n = std::snprintf(buf, sizeof buf, "%.17g", x);
   out.append(buf, static_cast<std::size_t>(n));
+}
+
+}  // namespace cf::io_detail
+
+namespace cf::io_detail {
+
+std::size_t scalar_size(Scalar s) {
+  switch (s) {
+    case Scalar::I8: case Scalar::U8: return 1;
+    case Scalar::I16: case Scalar::U16: return 2;
+    case Scalar::I32: case Scalar::U32: case Scalar::F32: return 4;
+    case Scalar::I64: case Scalar::U64: case Scalar::F64: return 8;
+  }
+  return 0;
+}
+
+namespace {
+template <class T>
+T load_scalar(const char* bytes, std::size_t i, bool big_endian) {
+  unsigned char b[sizeof(T)];
+  std::memcpy(b, bytes + i * sizeof(T), sizeof(T));
+  // Host is little-endian (x86-64/aarch64 Linux); swap for big-endian data.
+  if (big_endian) std::reverse(b, b + sizeof(T));
+  T v;
+  std::memcpy(&v, b, sizeof(T));
+  return v;
+}
+}  // namespace
+
+double scalar_as_double(const char* bytes, std::size_t i, Scalar s, bool be) {
+  switch (s) {
+    case Scalar::I8: return load_scalar<std::int8_t>(bytes, i, be);
+    case Scalar::U8: return load_scalar<std::uint8_t>(bytes, i, be);
+    case Scalar::I16: return load_scalar<std::int16_t>(bytes, i, be);
+    case Scalar::U16: return load_scalar<std::uint16_t>(bytes, i, be);
+    case Scalar::I32: return load_scalar<std::int32_t>(bytes, i, be);
+    case Scalar::U32: return load_scalar<std::uint32_t>(bytes, i, be);
+    case Scalar::I64: return static_cast<double>(load_scalar<std::int64_t>(bytes, i, be));
+    case Scalar::U64: return static_cast<double>(load_scalar<std::uint64_t>(bytes, i, be));
+    case Scalar::F32: return load_scalar<float>(bytes, i, be);
+    case Scalar::F64: return load_scalar<double>(bytes, i, be);
+  }
+  return 0.0;
+}
+
+long long scalar_as_int(const char* bytes, std::size_t i, Scalar s, bool be) {
+  switch (s) {
+    case Scalar::I8: return load_scalar<std::int8_t>(bytes, i, be);
+    case Scalar::U8: return load_scalar<std::uint8_t>(bytes, i, be);
+    case Scalar::I16: return load_scalar<std::int16_t>(bytes, i, be);
+    case Scalar::U16: return load_scalar<std::uint16_t>(bytes, i, be);
+    case Scalar::I32: return load_scalar<std::int32_t>(bytes, i, be);
+    case Scalar::U32: return load_scalar<std::uint32_t>(bytes, i, be);
+    case Scalar::I64: return load_scalar<std::int64_t>(bytes, i, be);
+    case Scalar::U64: {
+      const std::uint64_t u = load_scalar<std::uint64_t>(bytes, i, be);
+      return u > static_cast<std::uint64_t>(std::numeric_limits<long long>::max()) ? -1 : static_cast<long long>(u);
+    }
+    case Scalar::F32: case Scalar::F64: {
+      const double d = scalar_as_double(bytes, i, s, be);
+      // Non-integral (or out of range) float used as an index: report as -1 (out of range).
+      if (!(d >= -9.2e18 && d <= 9.2e18) || d != std::floor(d)) return -1;
+      return static_cast<long long>(d);
+    }
+  }
+  return 0;
 }
 
 }  // namespace cf::io_detail

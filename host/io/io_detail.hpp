@@ -4,6 +4,8 @@
 // std::from_chars on tokens of any length (never fixed-size buffers: the reference codes read
 // 10-byte tokens and silently corrupt longer ones), base64, and a minimal XML scanner.
 #include <array>
+#include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -83,6 +85,18 @@ double parse_double(std::string_view tok, const std::string& file, long line, st
 double parse_coordinate(std::string_view tok, const std::string& file, long line,
                         std::string_view what);
 
+/// Fast paths for the hot loops: true when `tok` is entirely a finite double / an int64
+/// (no leading '+', no range error). Callers fall back to parse_coordinate / parse_int, which
+/// build the error message, only when these return false.
+inline bool fast_double(std::string_view tok, double& v) {
+  auto [p, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), v, std::chars_format::general);
+  return ec == std::errc() && p == tok.data() + tok.size() && !tok.empty() && std::isfinite(v);
+}
+inline bool fast_int(std::string_view tok, long long& v) {
+  auto [p, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), v);
+  return ec == std::errc() && p == tok.data() + tok.size() && !tok.empty();
+}
+
 /// Parses a whole token as an integer; "bad-number" otherwise.
 long long parse_int(std::string_view tok, const std::string& file, long line, std::string_view what);
 
@@ -116,7 +130,7 @@ struct XmlElement {
   std::vector<std::pair<std::string, std::string>> attrs;
   long line = 0;                 ///< line of the start tag
   std::string text;              ///< concatenated direct text/CDATA content (raw, untrimmed)
-  long text_line = 0;            ///< line where the text content starts
+  long text_line = 0;            ///< line where the content starts (right after the start tag)
   std::vector<XmlElement> children;
   /// Attribute value or nullptr.
   const std::string* attr(std::string_view key) const;
@@ -143,6 +157,15 @@ TetMesh parse_netgen(std::string_view data, const std::string& file, MeshSourceI
 TetMesh parse_medit(std::string_view data, const std::string& file, MeshSourceInfo& info);
 TetMesh parse_gmsh(std::string_view data, const std::string& file, MeshSourceInfo& info);
 TetMesh parse_vtu(std::string_view data, const std::string& file, MeshSourceInfo& info);
+
+/// Scalar element types of binary arrays (VTU DataArray type=, GIFTI DataType=, PLY).
+enum class Scalar { I8, U8, I16, U16, I32, U32, I64, U64, F32, F64 };
+std::size_t scalar_size(Scalar s);
+/// Element i of a packed array of `s` values, converted to double / int64 (byte-swapped when
+/// `big_endian`). `bytes` must hold at least (i+1)*scalar_size(s) bytes.
+double scalar_as_double(const char* bytes, std::size_t i, Scalar s, bool big_endian);
+long long scalar_as_int(const char* bytes, std::size_t i, Scalar s, bool big_endian);
+inline bool scalar_is_float(Scalar s) { return s == Scalar::F32 || s == Scalar::F64; }
 
 /// Appends "%.17g" of x (shortest round-trip formatting would also do; %.17g is what the
 /// Netgen writer promises).

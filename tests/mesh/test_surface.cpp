@@ -2,6 +2,7 @@
 // measured on the real meshes in ../shared/data.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <numeric>
@@ -219,6 +220,9 @@ struct RealMeshFacts {
   double volume;  // raw units^3, from ../shared/data/README.md
 };
 
+// Printed in test names (ctest lists parameter values): the file name, not the bytes.
+void PrintTo(const RealMeshFacts& f, std::ostream* os) { *os << f.file; }
+
 class RealMesh : public ::testing::TestWithParam<RealMeshFacts> {};
 
 TEST_P(RealMesh, LoadsWithKnownCountsAndSurfaceEnclosesTetVolume) {
@@ -264,7 +268,8 @@ TEST_P(RealMesh, LoadsWithKnownCountsAndSurfaceEnclosesTetVolume) {
 INSTANTIATE_TEST_SUITE_P(SharedData, RealMesh,
                          ::testing::Values(RealMeshFacts{"dhcp_fetal_brain.mesh", 4204, 20204, 1431, 2858, 447786.0},
                                            RealMeshFacts{"sphere5.mesh", 6761, 35497, 2084, 4164, 2604.8}),
-                         [](const auto& info) { return std::string(info.param.file).substr(0, 5); });
+                         [](const auto& p) { std::string n = p.param.file;
+                           return n.substr(0, n.find('.')); });
 
 }  // namespace
 }  // namespace cf

@@ -1,0 +1,194 @@
+// Benchmark of the explicit growth solver: full steps (element volumes, nodal J, element
+// forces, contact, node update) on ellipsoid meshes, for every scatter variant at 1 and 2
+// threads. Plain binary (not Google Benchmark: one configuration takes seconds, and the
+// figures wanted are rates per thread and per CPU-second, printed as greppable lines).
+//
+//   bench_solver [--smoke] [--sizes 1e5,1e6] [--threads 1,2] [--variants block,element,atomic,thread-buffers]
+//                [--seconds S] [--gmsh] [--baseline-isa]
+//
+// Mesh: a structured grid of cubes (6 tets each, Kuhn split) clipped to the ellipsoid with
+// semi-axes (1, 0.8, 0.7) (cubes whose centre is inside), normalised and RCM-reordered like a
+// real input; --gmsh uses cf::generate_ellipsoid instead (slow to mesh at 1e6).
+// Output, one line per run:
+//   PERFORMANCE tets=... variant=... threads=... isa=... colours=... steps=... tet_steps_per_s=...
+//     per_thread=... per_cpu_s=... bytes_per_tet=... volumes=..% nodal=..% forces=..% contact=..% update=..% rebuild=..%
+#include <omp.h>
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "host/core/error.hpp"
+#include "host/gen/generate.hpp"
+#include "host/mesh/normalize.hpp"
+#include "host/mesh/reorder.hpp"
+#include "host/sim/simulation.hpp"
+
+namespace {
+
+double cpu_seconds() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+}
+
+cf::TetMesh clipped_grid_ellipsoid(double target_tets) {
+  const double ax = 1.0, ay = 0.8, az = 0.7;
+  // tets ~ 6 * (pi/6) * (2ax 2ay 2az) / h^3
+  const double h = std::cbrt(6 * (M_PI / 6) * 8 * ax * ay * az / target_tets);
+  const int nx = static_cast<int>(std::ceil(2 * ax / h)), ny = static_cast<int>(std::ceil(2 * ay / h)),
+            nz = static_cast<int>(std::ceil(2 * az / h));
+  auto id = [&](int i, int j, int k) { return static_cast<cf::index_t>((k * (ny + 1) + j) * (nx + 1) + i); };
+  std::vector<cf::index_t> used(static_cast<size_t>((nx + 1) * (ny + 1) * (nz + 1)), -1);
+  std::vector<cf::index_t> tets;
+  const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const double cx = -ax + (i + 0.5) * h, cy = -ay + (j + 0.5) * h, cz = -az + (k + 0.5) * h;
+        if ((cx * cx) / (ax * ax) + (cy * cy) / (ay * ay) + (cz * cz) / (az * az) > 1) continue;
+        for (const auto& p : perms) {
+          int c[3] = {0, 0, 0};
+          tets.push_back(id(i, j, k));
+          for (int s = 0; s < 3; ++s) {
+            c[p[s]] = 1;
+            tets.push_back(id(i + c[0], j + c[1], k + c[2]));
+          }
+        }
+      }
+  cf::TetMesh m;
+  std::vector<Eigen::RowVector3d> pts;
+  for (auto& t : tets) {
+    if (used[static_cast<size_t>(t)] < 0) {
+      const int i = t % (nx + 1), j = (t / (nx + 1)) % (ny + 1), k = t / ((nx + 1) * (ny + 1));
+      used[static_cast<size_t>(t)] = static_cast<cf::index_t>(pts.size());
+      pts.emplace_back(-ax + i * h, -ay + j * h, -az + k * h);
+    }
+    t = used[static_cast<size_t>(t)];
+  }
+  m.nodes.resize(static_cast<Eigen::Index>(pts.size()), 3);
+  for (size_t i = 0; i < pts.size(); ++i) m.nodes.row(static_cast<Eigen::Index>(i)) = pts[i];
+  m.tets.resize(static_cast<Eigen::Index>(tets.size() / 4), 4);
+  for (size_t e = 0; e < tets.size() / 4; ++e)
+    for (int a = 0; a < 4; ++a) m.tets(static_cast<Eigen::Index>(e), a) = tets[4 * e + static_cast<size_t>(a)];
+  m.tet_domain.assign(tets.size() / 4, 1);
+  m.reset_input_ids();
+  m.source = "clipped grid ellipsoid";
+  cf::validate_tet_mesh(m);
+  return m;
+}
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) out.push_back(item);
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool smoke = false, use_gmsh = false, baseline = false;
+  std::vector<double> sizes = {1e5, 1e6};
+  std::vector<int> threads = {1, 2};
+  std::vector<std::string> variants = {"block", "element", "atomic", "thread-buffers"};
+  double seconds = 2.0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "bench_solver: %s needs a value\n", a.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--smoke") smoke = true;
+    else if (a == "--gmsh") use_gmsh = true;
+    else if (a == "--baseline-isa") baseline = true;
+    else if (a == "--seconds") seconds = std::stod(next());
+    else if (a == "--sizes") { sizes.clear(); for (auto& s : split(next())) sizes.push_back(std::stod(s)); }
+    else if (a == "--threads") { threads.clear(); for (auto& s : split(next())) threads.push_back(std::stoi(s)); }
+    else if (a == "--variants") variants = split(next());
+    else {
+      std::fprintf(stderr, "bench_solver: unknown option %s\n", a.c_str());
+      return 2;
+    }
+  }
+  if (smoke) {
+    sizes = {3e3};
+    seconds = 0.05;
+  }
+  try {
+    for (double target : sizes) {
+      cf::TetMesh mesh;
+      if (use_gmsh) {
+        cf::EllipsoidSpec spec;
+        spec.a = 1.0; spec.b = 0.8; spec.c = 0.7;
+        spec.h = std::cbrt(6 * std::sqrt(2.0) * (4.0 / 3.0 * M_PI * 0.56) / target);  // regular-tet volume h^3/(6 sqrt 2)
+        mesh = cf::generate_ellipsoid(spec);
+      } else {
+        mesh = clipped_grid_ellipsoid(target);
+      }
+      cf::normalize_mesh(mesh);
+      cf::reorder_for_locality(mesh);
+      const cf::TetSurface surf = cf::extract_surface(mesh);
+      const double T = mesh.num_tets();
+      std::printf("# mesh: %s, %d nodes, %d tets, %d surface vertices\n", mesh.source.c_str(), mesh.num_nodes(),
+                  mesh.num_tets(), surf.surface.num_vertices());
+      for (const auto& vname : variants) {
+        cf::SimConfig cfg;
+        if (!cf::parse_scatter_variant(vname, &cfg.solver.scatter)) {
+          std::fprintf(stderr, "bench_solver: unknown variant %s\n", vname.c_str());
+          return 2;
+        }
+        cfg.solver.allow_avx512 = !baseline;
+        cfg.solver.min_tets_per_thread = 0;
+        // mesh spacing of the normalised mesh: mean surface edge length
+        double el = 0;
+        const auto& F = surf.surface.F;
+        for (Eigen::Index f = 0; f < F.rows(); ++f) el += (surf.surface.V.row(F(f, 0)) - surf.surface.V.row(F(f, 1))).norm();
+        cfg.solver.a = el / static_cast<double>(F.rows());
+        cfg.solver.growth.H0 = std::max(0.042, 2.5 * cfg.solver.a);
+        for (int nt : threads) {
+          omp_set_num_threads(nt);
+          cf::Simulation sim(mesh, surf, cfg);
+          auto& s = sim.solver();
+          s.step(3);  // warm-up (first contact rebuilds, page faults)
+          s.reset_phase_times();
+          int steps = 0;
+          const double c0 = cpu_seconds();
+          const auto w0 = std::chrono::steady_clock::now();
+          double wall = 0;
+          do {
+            steps += s.step(5);
+            wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+          } while (wall < seconds);
+          const double cpu = cpu_seconds() - c0;
+          const auto& pt = s.phase_times();
+          const double tot = pt.total() > 0 ? pt.total() : 1;
+          const double rate = T * steps / wall;
+          std::printf(
+              "PERFORMANCE tets=%d variant=%s threads=%d isa=%s colours=%d steps=%d tet_steps_per_s=%.4g "
+              "per_thread=%.4g per_cpu_s=%.4g bytes_per_tet=%.1f volumes=%.1f%% nodal=%.1f%% forces=%.1f%% "
+              "contact=%.1f%% update=%.1f%% rebuild=%.1f%% rebuilds=%d inverted=%d\n",
+              mesh.num_tets(), vname.c_str(), nt, s.kernel_isa(), s.schedule().num_colours(), steps, rate, rate / nt,
+              T * steps / cpu, static_cast<double>(s.state_bytes()) / T, 100 * pt.volumes / tot, 100 * pt.nodal_j / tot,
+              100 * pt.forces / tot, 100 * pt.contact / tot, 100 * pt.update / tot, 100 * pt.rebuild / tot,
+              s.contact().num_rebuilds(), s.stats().inverted);
+          std::fflush(stdout);
+        }
+      }
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_solver: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,135 @@
+#include "host/analysis/compare.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "host/analysis/smoothing.hpp"
+#include "host/analysis/textures.hpp"
+#include "host/analysis/topology.hpp"
+#include "host/core/error.hpp"
+
+namespace cf::analysis {
+
+namespace {
+class Stopwatch {
+ public:
+  Stopwatch() : t0_(std::chrono::steady_clock::now()) {}
+  double lap() {
+    const auto t = std::chrono::steady_clock::now();
+    const double s = std::chrono::duration<double>(t - t0_).count();
+    t0_ = t;
+    return s;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point t0_;
+};
+}  // namespace
+
+std::string to_string(TextureKind t) {
+  switch (t) {
+    case TextureKind::A1: return "A1";
+    case TextureKind::A1Curvature: return "A1curv";
+    case TextureKind::A2: return "A2";
+  }
+  return "?";
+}
+
+std::string to_string(MassKind m) { return m == MassKind::Consistent ? "consistent" : "lumped"; }
+
+SurfaceAnalysis analyze_surface(const SurfaceMesh& s, const CompareOptions& opt, real_t smooth_time) {
+  SurfaceAnalysis r;
+  Stopwatch sw;
+  r.check = require_valid_surface(s, opt.check);
+  r.times.check = sw.lap();
+
+  SurfaceOperators op = assemble_operators(s, opt.operators);
+  r.clamped_faces = op.clamped_faces;
+  r.vertex_area = op.ML;
+  if (opt.mass == MassKind::Lumped) op.M = diagonal_matrix(op.ML);  // M below is the mass in use
+  const SparseMatrix& Mused = op.M;
+  const VertexAdjacency adj = vertex_adjacency(s.num_vertices(), s.F);
+  r.times.operators = sw.lap();
+
+  const MatX3r N = vertex_normals_area_weighted(s);
+  r.a1 = normal_edge_angle(s, adj, N);
+  r.a1_curvature = normal_edge_angle_curvature(s, adj, r.a1);
+  r.a2 = mean_curvature_cotangent(s, op, N);
+  r.times.textures = sw.lap();
+
+  const Eigen::VectorXd& raw =
+      opt.texture == TextureKind::A1 ? r.a1 : (opt.texture == TextureKind::A1Curvature ? r.a1_curvature : r.a2);
+  SmoothingOptions so;
+  so.total_time = smooth_time;
+  so.steps = opt.smooth_steps;
+  so.force_simplicial = opt.eigen.force_simplicial;
+  r.texture = heat_smooth(op.K, Mused, raw, so);
+  r.times.smoothing = sw.lap();
+
+  r.eig = laplace_beltrami_eigenpairs(op.K, Mused, s.V, opt.eigen);
+  r.times.eigen = sw.lap();
+
+  r.selection = select_eigenfunctions(r.eig, Mused, s.V, adj, opt.selection);
+  r.times.selection = sw.lap();
+
+  if (r.selection.ok()) {
+    r.sphere = spherical_map(r.selection);
+    r.quality = map_quality(r.sphere, s.F, op.face_area);
+    r.gate_passed = map_passes_gate(r.quality, opt.gate);
+  }
+  r.times.map = sw.lap();
+
+  if (!r.eig.checks_passed)
+    r.status = "EIGEN";
+  else if (!r.selection.ok())
+    r.status = "NODAL";
+  else if (!r.gate_passed)
+    r.status = "GATE";
+  else
+    r.status = "OK";
+
+  if (opt.global_shape) r.shape = global_shape(s);
+  r.times.shape = sw.lap();
+  return r;
+}
+
+CompareResult compare_surfaces(const SurfaceMesh& A, const SurfaceMesh& B, const CompareOptions& opt) {
+  CompareResult res;
+  if (opt.smooth_time >= 0) {
+    res.smooth_time = opt.smooth_time;
+  } else {
+    // Resolve the default from A's area (checked first so a bad A is reported as such).
+    const SurfaceCheck ca = require_valid_surface(A, opt.check);
+    res.smooth_time = default_smoothing_time(ca.area);
+  }
+  res.a = analyze_surface(A, opt, res.smooth_time);
+  res.b = analyze_surface(B, opt, res.smooth_time);
+
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (res.a.status != "OK") {
+    res.status = res.a.status + "(A)";
+  } else if (res.b.status != "OK") {
+    res.status = res.b.status + "(B)";
+  }
+  if (!res.status.empty()) {
+    for (Correlation* c : {&res.r_ab, &res.r_ab_weighted, &res.r_ba, &res.r_ba_weighted}) {
+      c->r = nan;
+      c->ok = false;
+      c->status = res.status;
+    }
+    return res;
+  }
+  Stopwatch sw;
+  res.a_on_b = resample_on_sphere(res.a.sphere, A.F, res.a.texture, res.b.sphere, &res.stats_ab, opt.resample);
+  res.b_on_a = resample_on_sphere(res.b.sphere, B.F, res.b.texture, res.a.sphere, &res.stats_ba, opt.resample);
+  res.r_ab = pearson(res.a_on_b, res.b.texture);
+  res.r_ab_weighted = pearson_weighted(res.a_on_b, res.b.texture, res.b.vertex_area);
+  res.r_ba = pearson(res.b_on_a, res.a.texture);
+  res.r_ba_weighted = pearson_weighted(res.b_on_a, res.a.texture, res.a.vertex_area);
+  res.resample_seconds = sw.lap();
+  res.status = res.r_ab.ok && res.r_ba.ok ? "OK" : res.r_ab.status;
+  return res;
+}
+
+}  // namespace cf::analysis

@@ -1,0 +1,41 @@
+#pragma once
+// Sparse symmetric positive-definite factorisation used by the heat smoothing and the
+// shift-invert eigensolver: CHOLMOD supernodal Cholesky (SuiteSparse, through Eigen's
+// CholmodSupport wrapper), with Eigen's SimplicialLDLT as the fallback when CHOLMOD reports
+// failure (or when forced, for testing). A is #n x #n, symmetric; its lower triangle is read.
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+
+#include "host/analysis/operators.hpp"
+
+namespace cf::analysis {
+
+enum class CholeskyBackend { CholmodSupernodal, EigenSimplicialLDLT };
+
+class SparseCholesky {
+ public:
+  SparseCholesky();
+  ~SparseCholesky();
+  SparseCholesky(const SparseCholesky&) = delete;
+  SparseCholesky& operator=(const SparseCholesky&) = delete;
+
+  /// Factors A. Throws NumericalError naming `what` when neither backend succeeds (A not
+  /// positive definite). force_simplicial skips CHOLMOD.
+  void factor(const SparseMatrix& A, const std::string& what, bool force_simplicial = false);
+
+  /// x = A^-1 b for b with #n rows (any number of columns).
+  Eigen::MatrixXd solve(const Eigen::MatrixXd& b) const;
+  /// In-place single right-hand side (length #n), used in the Lanczos loop.
+  void solve_in_place(double* x, Eigen::Index n) const;
+
+  CholeskyBackend backend() const { return backend_; }
+  std::string backend_name() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  CholeskyBackend backend_ = CholeskyBackend::CholmodSupernodal;
+};
+
+}  // namespace cf::analysis

@@ -1,0 +1,415 @@
+#include "host/output/schema.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cinttypes>
+#include <cstdio>
+#include <ctime>
+#include <sstream>
+#include <type_traits>
+#include <stdexcept>
+
+#include "cortexfold/version.hpp"
+#include "host/core/atomic_file.hpp"
+#include "host/core/error.hpp"
+
+namespace cf::h5 {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<double> flat(const MatX3r& m) { return std::vector<double>(m.data(), m.data() + m.size()); }
+
+template <class Mat>
+std::vector<std::int32_t> flat_i(const Mat& m) {
+  return std::vector<std::int32_t>(m.data(), m.data() + m.size());
+}
+
+[[noreturn]] void bad(const File& f, const std::string& what) {
+  throw DataError("h5-schema", f.path().string() + ": " + what +
+                                   " (not a cortexfold result file, or written by another version)");
+}
+
+// Reads an n x `cols` dataset; checks the column count (and the row count when rows >= 0).
+template <class T>
+std::vector<T> read_table(const File& f, const std::string& p, std::size_t cols, long long rows,
+                          std::size_t* rows_out) {
+  std::vector<hsize_t> d;
+  std::vector<T> v;
+  if constexpr (std::is_same_v<T, double>) {
+    v = f.read_double(p, &d);
+  } else {
+    v = f.read_int32(p, &d);
+  }
+  bool ok = cols == 0 ? d.size() == 1 : (d.size() == 2 && d[1] == cols);
+  if (ok && rows >= 0) ok = d[0] == static_cast<hsize_t>(rows);
+  if (!ok) {
+    std::string got;
+    for (std::size_t i = 0; i < d.size(); ++i) got += (i ? " x " : "") + std::to_string(d[i]);
+    std::string want = (rows >= 0 ? std::to_string(rows) : std::string("n")) +
+                       (cols ? " x " + std::to_string(cols) : std::string());
+    bad(f, "dataset " + p + " has shape [" + got + "], expected [" + want + "]");
+  }
+  if (rows_out) *rows_out = d.empty() ? 0 : static_cast<std::size_t>(d[0]);
+  return v;
+}
+
+void check_index_range(const File& f, const std::string& p, const std::vector<std::int32_t>& v, std::int64_t n) {
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (v[i] < 0 || v[i] >= n) {
+      bad(f, "dataset " + p + " entry " + std::to_string(i) + " = " + std::to_string(v[i]) +
+                 " is outside [0, " + std::to_string(n) + ")");
+    }
+  }
+}
+
+std::string utc_now_iso8601() {
+  std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string host_name() {
+  char buf[256] = {0};
+  if (::gethostname(buf, sizeof buf - 1) != 0) return "unknown";
+  return buf;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------------------ provenance, config
+
+void write_provenance(File& f, const std::string& command_line, int omp_threads) {
+  f.set_attr("/", "version", std::string(kVersion));
+  f.set_attr("/", "git_hash", std::string(kGitHash));
+  f.set_attr("/", "host", host_name());
+  f.set_attr("/", "created_utc", utc_now_iso8601());
+  f.set_attr("/", "omp_threads", static_cast<std::int64_t>(omp_threads));
+  f.set_attr("/", "command_line", command_line);
+  unsigned maj = 0, min = 0, rel = 0;
+  H5get_libversion(&maj, &min, &rel);
+  f.set_attr("/", "hdf5_version", std::to_string(maj) + "." + std::to_string(min) + "." + std::to_string(rel));
+}
+
+void write_config(File& f, const std::string& toml_text, const std::string& json_text) {
+  f.write_string("/config/toml", toml_text);
+  f.write_string("/config/json", json_text);
+}
+
+ConfigText read_config(const File& f) { return {f.read_string("/config/toml"), f.read_string("/config/json")}; }
+
+// ------------------------------------------------------------------------------ mesh
+
+void write_mesh_group(File& f, const TetMesh& mesh, const Normalization& norm, const TetSurface* surface) {
+  const auto N = static_cast<std::size_t>(mesh.nodes.rows());
+  const auto T = static_cast<std::size_t>(mesh.tets.rows());
+  auto fail = [&](const std::string& m) {
+    throw std::invalid_argument("write_mesh_group(" + f.path().string() + "): " + m);
+  };
+  if (mesh.node_input_id.size() != N) fail("node_input_id has " + std::to_string(mesh.node_input_id.size()) + " entries for " + std::to_string(N) + " nodes");
+  if (mesh.tet_input_id.size() != T) fail("tet_input_id has " + std::to_string(mesh.tet_input_id.size()) + " entries for " + std::to_string(T) + " tets");
+  if (mesh.tet_domain.size() != T) fail("tet_domain has " + std::to_string(mesh.tet_domain.size()) + " entries for " + std::to_string(T) + " tets");
+  for (Eigen::Index i = 0; i < mesh.tets.size(); ++i) {
+    if (mesh.tets.data()[i] < 0 || static_cast<std::size_t>(mesh.tets.data()[i]) >= N) fail("tet index out of range");
+  }
+  f.create_group("/mesh");
+  f.set_attr("/mesh", "source", mesh.source);
+  f.write("/mesh/nodes", flat(mesh.nodes), {N, 3});
+  f.write("/mesh/tets", flat_i(mesh.tets), {T, 4});
+  f.write("/mesh/node_input_id", std::vector<std::int32_t>(mesh.node_input_id.begin(), mesh.node_input_id.end()), {N});
+  f.write("/mesh/tet_input_id", std::vector<std::int32_t>(mesh.tet_input_id.begin(), mesh.tet_input_id.end()), {T});
+  f.write("/mesh/tet_domain", std::vector<std::int32_t>(mesh.tet_domain.begin(), mesh.tet_domain.end()), {T});
+  f.write("/mesh/normalization/center", std::vector<double>{norm.center.x(), norm.center.y(), norm.center.z()}, {3});
+  f.set_attr("/mesh/normalization", "scale", norm.scale);
+  if (!surface) return;
+
+  const SurfaceMesh& s = surface->surface;
+  const auto V = surface->surf_to_node.size();
+  const auto F = static_cast<std::size_t>(s.F.rows());
+  std::vector<std::int32_t> nodes(V), tri_local = flat_i(s.F), tri_vol(tri_local.size());
+  for (std::size_t i = 0; i < V; ++i) {
+    nodes[i] = surface->surf_to_node[i].v;
+    if (nodes[i] < 0 || static_cast<std::size_t>(nodes[i]) >= N) fail("surf_to_node[" + std::to_string(i) + "] out of range");
+  }
+  for (std::size_t k = 0; k < tri_local.size(); ++k) {
+    if (tri_local[k] < 0 || static_cast<std::size_t>(tri_local[k]) >= V) fail("surface triangle index out of range");
+    tri_vol[k] = nodes[static_cast<std::size_t>(tri_local[k])];
+  }
+  f.write("/mesh/surface/nodes", nodes, {V});
+  f.write("/mesh/surface/triangles", tri_vol, {F, 3});
+  f.write("/mesh/surface/triangles_local", tri_local, {F, 3});
+  if (!surface->face_tet.empty()) {
+    if (surface->face_tet.size() != F) fail("face_tet has " + std::to_string(surface->face_tet.size()) + " entries for " + std::to_string(F) + " faces");
+    std::vector<std::int32_t> ft(F);
+    for (std::size_t i = 0; i < F; ++i) ft[i] = surface->face_tet[i].v;
+    f.write("/mesh/surface/face_tet", ft, {F});
+  }
+}
+
+StoredMesh read_mesh_group(const File& f) {
+  StoredMesh out;
+  TetMesh& m = out.mesh;
+  std::size_t N = 0, T = 0;
+  std::vector<double> nodes = read_table<double>(f, "/mesh/nodes", 3, -1, &N);
+  std::vector<std::int32_t> tets = read_table<std::int32_t>(f, "/mesh/tets", 4, -1, &T);
+  check_index_range(f, "/mesh/tets", tets, static_cast<std::int64_t>(N));
+  m.nodes = Eigen::Map<const MatX3r>(nodes.data(), static_cast<Eigen::Index>(N), 3);
+  m.tets = Eigen::Map<const MatX4i>(tets.data(), static_cast<Eigen::Index>(T), 4);
+  auto nid = read_table<std::int32_t>(f, "/mesh/node_input_id", 0, static_cast<long long>(N), nullptr);
+  auto tid = read_table<std::int32_t>(f, "/mesh/tet_input_id", 0, static_cast<long long>(T), nullptr);
+  auto dom = read_table<std::int32_t>(f, "/mesh/tet_domain", 0, static_cast<long long>(T), nullptr);
+  m.node_input_id.assign(nid.begin(), nid.end());
+  m.tet_input_id.assign(tid.begin(), tid.end());
+  m.tet_domain.assign(dom.begin(), dom.end());
+  m.source = f.has_attr("/mesh", "source") ? f.attr_string("/mesh", "source") : f.path().string();
+  auto c = read_table<double>(f, "/mesh/normalization/center", 0, 3, nullptr);
+  out.norm.center = Eigen::Vector3d(c[0], c[1], c[2]);
+  out.norm.scale = f.attr_double("/mesh/normalization", "scale");
+  if (!(out.norm.scale > 0)) bad(f, "/mesh/normalization scale = " + std::to_string(out.norm.scale) + " is not positive");
+  return out;
+}
+
+bool has_surface_group(const File& f) { return f.exists("/mesh/surface/nodes"); }
+
+StoredSurface read_surface_group(const File& f) {
+  StoredSurface s;
+  std::vector<hsize_t> nd = f.dims("/mesh/nodes");
+  const auto N = static_cast<std::int64_t>(nd.empty() ? 0 : nd[0]);
+  std::size_t V = 0, F = 0;
+  auto nodes = read_table<std::int32_t>(f, "/mesh/surface/nodes", 0, -1, &V);
+  check_index_range(f, "/mesh/surface/nodes", nodes, N);
+  auto loc = read_table<std::int32_t>(f, "/mesh/surface/triangles_local", 3, -1, &F);
+  check_index_range(f, "/mesh/surface/triangles_local", loc, static_cast<std::int64_t>(V));
+  auto vol = read_table<std::int32_t>(f, "/mesh/surface/triangles", 3, static_cast<long long>(F), nullptr);
+  check_index_range(f, "/mesh/surface/triangles", vol, N);
+  for (std::size_t k = 0; k < loc.size(); ++k) {
+    if (vol[k] != nodes[static_cast<std::size_t>(loc[k])]) {
+      bad(f, "/mesh/surface/triangles and triangles_local disagree at triangle " + std::to_string(k / 3));
+    }
+  }
+  s.surf_to_node.reserve(V);
+  for (auto v : nodes) s.surf_to_node.emplace_back(v);
+  s.triangles_local = Eigen::Map<const MatX3i>(loc.data(), static_cast<Eigen::Index>(F), 3);
+  s.triangles = Eigen::Map<const MatX3i>(vol.data(), static_cast<Eigen::Index>(F), 3);
+  if (f.exists("/mesh/surface/face_tet")) {
+    auto ft = read_table<std::int32_t>(f, "/mesh/surface/face_tet", 0, static_cast<long long>(F), nullptr);
+    for (auto t : ft) s.face_tet.emplace_back(t);
+  }
+  return s;
+}
+
+// ------------------------------------------------------------------------------ snapshots
+
+std::string snapshot_group_name(std::int64_t step) {
+  if (step < 0) throw std::invalid_argument("snapshot step " + std::to_string(step) + " is negative");
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "/snapshots/%06" PRId64, step);
+  return buf;
+}
+
+void write_snapshot(File& f, const SnapshotRecord& s) {
+  const std::string g = snapshot_group_name(s.step);
+  const auto V = static_cast<std::size_t>(s.surface_positions.rows());
+  auto rows_of = [&](const std::string& p) -> long long {
+    std::vector<hsize_t> d = f.dims(p);
+    return d.empty() ? -1 : static_cast<long long>(d[0]);
+  };
+  if (f.exists("/mesh/surface/nodes") && rows_of("/mesh/surface/nodes") != static_cast<long long>(V)) {
+    throw std::invalid_argument("write_snapshot(" + f.path().string() + ", step " + std::to_string(s.step) + "): " +
+                                std::to_string(V) + " surface positions for " +
+                                std::to_string(rows_of("/mesh/surface/nodes")) + " surface vertices");
+  }
+  const auto N = static_cast<std::size_t>(s.node_positions.rows());
+  if (N > 0 && f.exists("/mesh/nodes") && rows_of("/mesh/nodes") != static_cast<long long>(N)) {
+    throw std::invalid_argument("write_snapshot(" + f.path().string() + ", step " + std::to_string(s.step) + "): " +
+                                std::to_string(N) + " node positions for " + std::to_string(rows_of("/mesh/nodes")) +
+                                " mesh nodes");
+  }
+  f.create_group(g);
+  f.write(g + "/surface_positions", flat(s.surface_positions), {V, 3});
+  if (N > 0) f.write(g + "/node_positions", flat(s.node_positions), {N, 3});
+  f.set_attr(g, "step", s.step);
+  f.set_attr(g, "t", s.t);
+  f.set_attr(g, "dt", s.dt);
+  f.set_attr(g, "alpha", s.alpha);
+  f.set_attr(g, "H", s.H);
+  f.set_attr(g, "elastic_energy", s.elastic_energy);
+  f.set_attr(g, "kinetic_energy", s.kinetic_energy);
+  f.set_attr(g, "inverted", s.inverted);
+  f.set_attr(g, "area", s.area);
+  f.set_attr(g, "volume", s.volume);
+  f.set_attr(g, "gi", s.gi);
+}
+
+std::vector<std::int64_t> list_snapshots(const File& f) {
+  std::vector<std::int64_t> steps;
+  if (!f.exists("/snapshots")) return steps;
+  for (const std::string& name : f.list("/snapshots")) {
+    bool digits = !name.empty() && std::all_of(name.begin(), name.end(), [](unsigned char ch) { return std::isdigit(ch); });
+    if (!digits) continue;  // foreign groups are ignored; names are ours: zero-padded steps
+    steps.push_back(std::stoll(name));
+  }
+  std::sort(steps.begin(), steps.end());
+  return steps;
+}
+
+SnapshotRecord read_snapshot(const File& f, std::int64_t step, bool with_nodes) {
+  const std::string g = snapshot_group_name(step);
+  if (!f.exists(g)) {
+    auto steps = list_snapshots(f);
+    std::string have;
+    for (std::size_t i = 0; i < steps.size() && i < 20; ++i) have += (i ? " " : "") + std::to_string(steps[i]);
+    if (steps.size() > 20) have += " ...";
+    throw DataError("h5-missing", f.path().string() + ": no snapshot at step " + std::to_string(step) +
+                                      (steps.empty() ? std::string(" (the file has no snapshots)")
+                                                     : " (steps stored: " + have + ")"));
+  }
+  SnapshotRecord s;
+  s.step = f.attr_int(g, "step");
+  if (s.step != step) bad(f, g + " has attribute step = " + std::to_string(s.step));
+  s.t = f.attr_double(g, "t");
+  s.dt = f.attr_double(g, "dt");
+  s.alpha = f.attr_double(g, "alpha");
+  s.H = f.attr_double(g, "H");
+  s.elastic_energy = f.attr_double(g, "elastic_energy");
+  s.kinetic_energy = f.attr_double(g, "kinetic_energy");
+  s.inverted = f.attr_int(g, "inverted");
+  s.area = f.attr_double(g, "area");
+  s.volume = f.attr_double(g, "volume");
+  s.gi = f.attr_double(g, "gi");
+  std::size_t V = 0;
+  auto sp = read_table<double>(f, g + "/surface_positions", 3, -1, &V);
+  s.surface_positions = Eigen::Map<const MatX3r>(sp.data(), static_cast<Eigen::Index>(V), 3);
+  if (with_nodes && f.exists(g + "/node_positions")) {
+    std::size_t N = 0;
+    auto np = read_table<double>(f, g + "/node_positions", 3, -1, &N);
+    s.node_positions = Eigen::Map<const MatX3r>(np.data(), static_cast<Eigen::Index>(N), 3);
+  }
+  return s;
+}
+
+// ------------------------------------------------------------------------------ XDMF
+
+namespace {
+
+std::string xml_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    switch (c) {
+      case '&': o += "&amp;"; break;
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '"': o += "&quot;"; break;
+      default: o += c;
+    }
+  }
+  return o;
+}
+
+std::string fmt_time(double t) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", t);
+  return buf;
+}
+
+// <DataItem> referencing dataset `ds` of `h5ref` with shape `dims`.
+std::string data_item(const std::string& h5ref, const std::string& ds, const std::vector<hsize_t>& dims,
+                      const char* number_type, int precision, const std::string& indent) {
+  std::string d;
+  for (std::size_t i = 0; i < dims.size(); ++i) d += (i ? " " : "") + std::to_string(dims[i]);
+  return indent + "<DataItem Dimensions=\"" + d + "\" NumberType=\"" + number_type + "\" Precision=\"" +
+         std::to_string(precision) + "\" Format=\"HDF\">" + xml_escape(h5ref + ":" + ds) + "</DataItem>\n";
+}
+
+// Shape of `p`, checked to be [n] (cols == 0) or [n x cols].
+std::vector<hsize_t> shape_of(const File& f, const std::string& p, hsize_t cols) {
+  std::vector<hsize_t> d = f.dims(p);
+  bool ok = cols == 0 ? d.size() == 1 : (d.size() == 2 && d[1] == cols);
+  if (!ok) bad(f, "dataset " + p + " has rank " + std::to_string(d.size()) + ", expected " + (cols ? "[n x " + std::to_string(cols) + "]" : std::string("[n]")));
+  return d;
+}
+
+}  // namespace
+
+void write_xdmf(const fs::path& h5_path, const fs::path& xdmf_path) {
+  File f = File::open_read(h5_path);
+  // Reference the HDF5 file relative to the XDMF file's folder (XDMF readers resolve relative
+  // names against it), absolute when they share no root.
+  fs::path xdir = xdmf_path.parent_path().empty() ? fs::path(".") : xdmf_path.parent_path();
+  std::error_code ec;
+  fs::path rel = fs::relative(fs::absolute(h5_path, ec), fs::absolute(xdir, ec), ec);
+  std::string h5ref = (ec || rel.empty()) ? fs::absolute(h5_path).string() : rel.string();
+
+  const auto nodes_d = shape_of(f, "/mesh/nodes", 3);
+  const auto tets_d = shape_of(f, "/mesh/tets", 4);
+  const auto dom_d = shape_of(f, "/mesh/tet_domain", 0);
+  const auto nid_d = shape_of(f, "/mesh/node_input_id", 0);
+  // The static tet mesh (reference configuration), indented by `ind`.
+  auto volume_grid = [&](const std::string& ind) {
+    std::string g;
+    g += ind + "<Grid Name=\"volume_mesh\" GridType=\"Uniform\">\n";
+    g += ind + "  <Topology TopologyType=\"Tetrahedron\" NumberOfElements=\"" + std::to_string(tets_d[0]) + "\">\n";
+    g += data_item(h5ref, "/mesh/tets", tets_d, "Int", 4, ind + "    ");
+    g += ind + "  </Topology>\n";
+    g += ind + "  <Geometry GeometryType=\"XYZ\">\n";
+    g += data_item(h5ref, "/mesh/nodes", nodes_d, "Float", 8, ind + "    ");
+    g += ind + "  </Geometry>\n";
+    g += ind + "  <Attribute Name=\"tet_domain\" AttributeType=\"Scalar\" Center=\"Cell\">\n";
+    g += data_item(h5ref, "/mesh/tet_domain", dom_d, "Int", 4, ind + "    ");
+    g += ind + "  </Attribute>\n";
+    g += ind + "  <Attribute Name=\"node_input_id\" AttributeType=\"Scalar\" Center=\"Node\">\n";
+    g += data_item(h5ref, "/mesh/node_input_id", nid_d, "Int", 4, ind + "    ");
+    g += ind + "  </Attribute>\n";
+    g += ind + "</Grid>\n";
+    return g;
+  };
+
+  std::ostringstream x;
+  x << "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n"
+    << "<!-- cortexfold " << kVersion << ": XDMF 3 view of " << xml_escape(h5ref)
+    << " (positions in normalised units; see docs/hdf5-schema.md) -->\n"
+    << "<Xdmf Version=\"3.0\" xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n"
+    << "  <Domain>\n";
+  const auto steps = list_snapshots(f);
+  if (has_surface_group(f) && !steps.empty()) {
+    // ParaView's Xdmf3 readers show only the temporal collection when a Domain also holds
+    // other grids, so every time step is a spatial collection of the (static) tet mesh and
+    // that step's surface (checked with ParaView 5.11's Xdmf3ReaderS/T: two blocks per step).
+    const auto tri_d = shape_of(f, "/mesh/surface/triangles_local", 3);
+    const auto vnode_d = shape_of(f, "/mesh/surface/nodes", 0);
+    x << "    <Grid Name=\"run\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    for (std::int64_t step : steps) {
+      const std::string g = snapshot_group_name(step);
+      const auto pos_d = shape_of(f, g + "/surface_positions", 3);
+      x << "      <Grid Name=\"step_" << step << "\" GridType=\"Collection\" CollectionType=\"Spatial\">\n"
+        << "        <Time Value=\"" << fmt_time(f.attr_double(g, "t")) << "\"/>\n"
+        << volume_grid("        ")
+        << "        <Grid Name=\"surface\" GridType=\"Uniform\">\n"
+        << "          <Topology TopologyType=\"Triangle\" NumberOfElements=\"" << tri_d[0] << "\">\n"
+        << data_item(h5ref, "/mesh/surface/triangles_local", tri_d, "Int", 4, "            ")
+        << "          </Topology>\n"
+        << "          <Geometry GeometryType=\"XYZ\">\n"
+        << data_item(h5ref, g + "/surface_positions", pos_d, "Float", 8, "            ")
+        << "          </Geometry>\n"
+        << "          <Attribute Name=\"volume_node\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+        << data_item(h5ref, "/mesh/surface/nodes", vnode_d, "Int", 4, "            ")
+        << "          </Attribute>\n"
+        << "        </Grid>\n"
+        << "      </Grid>\n";
+    }
+    x << "    </Grid>\n";
+  } else {
+    x << volume_grid("    ");
+  }
+  x << "  </Domain>\n</Xdmf>\n";
+  const std::string text = x.str();
+  write_file_atomically(xdmf_path, [&](std::ostream& os) { os << text; });
+}
+
+}  // namespace cf::h5

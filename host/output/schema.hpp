@@ -1,0 +1,117 @@
+#pragma once
+// Writers and readers of the cortexfold HDF5 result schema (docs/hdf5-schema.md is the
+// reference: every group, dataset, shape, dtype, unit and attribute is listed there).
+//
+// Conventions:
+//   - all indices are 0-based int32, in the internal (possibly reordered) numbering;
+//     /mesh/node_input_id and /mesh/tet_input_id map them back to the input file's order
+//   - positions are stored in normalised units x' = (x - c)/s; the (c, s) of
+//     /mesh/normalization convert back: x = c + s x' (input units)
+//   - arrays are row-major (#rows x columns as listed)
+// HDF5 is not thread-safe here: call these from one thread (see h5file.hpp).
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "host/mesh/normalize.hpp"
+#include "host/mesh/surface_mesh.hpp"
+#include "host/mesh/tet_mesh.hpp"
+#include "host/output/h5file.hpp"
+
+namespace cf::h5 {
+
+/// Root attributes: version (cf::kVersion), git_hash (cf::kGitHash), host (gethostname),
+/// created_utc ("YYYY-MM-DDTHH:MM:SSZ", now), omp_threads (int64, `omp_threads`),
+/// command_line (`command_line` verbatim), hdf5_version ("1.10.8").
+void write_provenance(File& f, const std::string& command_line, int omp_threads);
+
+/// "/config/toml" and "/config/json": the validated configuration as given (TOML) and as
+/// resolved with every default filled in (JSON), both scalar UTF-8 strings.
+void write_config(File& f, const std::string& toml_text, const std::string& json_text);
+
+struct ConfigText {
+  std::string toml, json;
+};
+ConfigText read_config(const File& f);
+
+/// The "/mesh" group.
+///   mesh.nodes       #N x 3 float64, NORMALISED units (as left by normalize_mesh)
+///   mesh.tets        #T x 4 int32 (positive orientation)
+///   mesh.node_input_id #N, mesh.tet_input_id #T, mesh.tet_domain #T (int32 each)
+///   norm             (c, s) that produced mesh.nodes from the input coordinates
+///   surface          optional: the extracted boundary (surface.surface.F are surface-vertex
+///                    indices, surface.surf_to_node volume nodes). Its vertex positions are not
+///                    stored (they are rows surf_to_node of /mesh/nodes).
+/// Throws std::invalid_argument when the arrays are inconsistent (sizes, index ranges).
+void write_mesh_group(File& f, const TetMesh& mesh, const Normalization& norm, const TetSurface* surface);
+
+struct StoredMesh {
+  TetMesh mesh;        ///< as written (normalised units); mesh.source from the "source" attribute
+  Normalization norm;  ///< c, s
+};
+/// Reads "/mesh" back bit-exactly. Throws DataError naming the file and dataset on missing
+/// datasets, wrong shapes, or indices out of range.
+StoredMesh read_mesh_group(const File& f);
+
+/// "/mesh/surface" read back.
+///   surf_to_node    #V   volume node of each surface vertex        (/mesh/surface/nodes)
+///   triangles_local #F x 3 surface-vertex indices, outward CCW     (/mesh/surface/triangles_local)
+///   triangles       #F x 3 the same triangles as volume-node indices (/mesh/surface/triangles)
+///   face_tet        #F   tet of each triangle (empty when not stored)
+struct StoredSurface {
+  std::vector<NodeId> surf_to_node;
+  MatX3i triangles_local;
+  MatX3i triangles;
+  std::vector<TetId> face_tet;
+};
+bool has_surface_group(const File& f);
+StoredSurface read_surface_group(const File& f);
+
+/// One snapshot of a run: group "/snapshots/<step, zero-padded to 6 digits>".
+/// Quantities are in normalised model units (length unit = s input units; time unit = the
+/// model's t in [0, 1]); energies in the model's units (shear modulus x normalised volume).
+struct SnapshotRecord {
+  std::int64_t step = 0;         ///< time-step index (0 = initial state)
+  double t = 0;                  ///< model time t = step * dt
+  double dt = 0;                 ///< time step
+  double alpha = 0;              ///< growth parameter alpha(t) of model.md
+  double H = 0;                  ///< cortical thickness H(t), normalised length
+  double elastic_energy = 0;     ///< total elastic energy
+  double kinetic_energy = 0;     ///< total kinetic energy sum m v^2 / 2
+  std::int64_t inverted = 0;     ///< number of inverted tets (J <= 0 or degenerate branch) at this step
+  double area = 0;               ///< outer surface area, normalised units^2
+  double volume = 0;             ///< enclosed volume, normalised units^3
+  double gi = 0;                 ///< gyrification index = area / convex-hull area
+  MatX3r surface_positions;      ///< #V x 3, rows follow /mesh/surface/nodes
+  MatX3r node_positions;         ///< optional #N x 3 all nodes (0 rows = not stored)
+};
+
+/// "/snapshots/000500" for step 500 (7+ digits for steps >= 10^6).
+std::string snapshot_group_name(std::int64_t step);
+/// Writes (or replaces) one snapshot. When /mesh/surface/nodes exists its length must equal
+/// surface_positions.rows() (std::invalid_argument otherwise); likewise node_positions vs
+/// /mesh/nodes.
+void write_snapshot(File& f, const SnapshotRecord& s);
+/// Reads one snapshot (node_positions only when stored and `with_nodes`). DataError when
+/// absent, naming the steps that exist.
+SnapshotRecord read_snapshot(const File& f, std::int64_t step, bool with_nodes = true);
+/// Steps of every snapshot in the file, ascending (empty when there is no /snapshots).
+std::vector<std::int64_t> list_snapshots(const File& f);
+
+/// Writes an XDMF 3 sidecar (atomically) for the complete file `h5_path`.
+///   With a surface group and snapshots: one Temporal collection "run" with, per snapshot
+///   (ascending step), a Spatial collection "step_<step>" holding <Time Value="t"/> and
+///     - Grid "volume_mesh": Tetrahedron topology /mesh/tets over the static /mesh/nodes,
+///       cell attribute tet_domain, node attribute node_input_id;
+///     - Grid "surface": Triangle topology /mesh/surface/triangles_local (surface-vertex
+///       indices) over /snapshots/<step>/surface_positions, node attribute volume_node.
+///   Otherwise only the Grid "volume_mesh".
+/// (ParaView's Xdmf3 readers ignore other top-level grids next to a temporal collection,
+/// hence the tet mesh inside every step; it references the same datasets, so costs nothing.)
+/// Positions are in normalised units. The HDF5 file is referenced relative to the XDMF file's
+/// folder, so the pair can be moved together; open the .xdmf in ParaView by its full path
+/// (ParaView 5.11 mis-joins a bare file name with the relative reference).
+void write_xdmf(const std::filesystem::path& h5_path, const std::filesystem::path& xdmf_path);
+
+}  // namespace cf::h5

@@ -1,0 +1,77 @@
+// libFuzzer target for one cortexfold reader (the format is chosen at compile time by
+// CF_FUZZ_FORMAT, see CMakeLists.txt). Each input is written to a per-process temporary file
+// with the format's extension and read through the public API; cf::Error (the documented
+// refusal of bad input) is the expected outcome, anything else (crash, sanitizer report,
+// other exception) is a finding.
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+
+#include "host/core/error.hpp"
+#include "host/io/mesh_io.hpp"
+#include "host/io/surface_io.hpp"
+#include "host/mesh/surface_mesh.hpp"
+
+#define CF_FUZZ_NETGEN 1
+#define CF_FUZZ_MEDIT 2
+#define CF_FUZZ_GMSH 3
+#define CF_FUZZ_VTU 4
+#define CF_FUZZ_OFF 5
+#define CF_FUZZ_STL 6
+#define CF_FUZZ_PLY 7
+#define CF_FUZZ_GIFTI 8
+
+namespace {
+
+const char* extension() {
+  switch (CF_FUZZ_FORMAT) {
+    case CF_FUZZ_NETGEN: case CF_FUZZ_MEDIT: return ".mesh";
+    case CF_FUZZ_GMSH: return ".msh";
+    case CF_FUZZ_VTU: return ".vtu";
+    case CF_FUZZ_OFF: return ".off";
+    case CF_FUZZ_STL: return ".stl";
+    case CF_FUZZ_PLY: return ".ply";
+    default: return ".gii";
+  }
+}
+
+void read_one(const std::string& path) {
+  switch (CF_FUZZ_FORMAT) {
+    case CF_FUZZ_NETGEN:
+    case CF_FUZZ_MEDIT:
+    case CF_FUZZ_GMSH:
+    case CF_FUZZ_VTU: {
+      const cf::MeshFormat f = CF_FUZZ_FORMAT == CF_FUZZ_NETGEN  ? cf::MeshFormat::Netgen
+                               : CF_FUZZ_FORMAT == CF_FUZZ_MEDIT ? cf::MeshFormat::Medit
+                               : CF_FUZZ_FORMAT == CF_FUZZ_GMSH  ? cf::MeshFormat::Gmsh
+                                                                 : cf::MeshFormat::Vtu;
+      cf::TetMesh m = cf::read_tet_mesh(path, f);
+      cf::validate_tet_mesh(m);
+      (void)cf::extract_surface(m);
+      break;
+    }
+    default:
+      (void)cf::read_surface(path);
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  static const std::string path = "/tmp/cortexfold-fuzz-" + std::to_string(::getpid()) + extension();
+  if (std::FILE* f = std::fopen(path.c_str(), "wb")) {
+    if (size > 0) std::fwrite(data, 1, size, f);
+    std::fclose(f);
+  } else {
+    return 0;
+  }
+  try {
+    read_one(path);
+  } catch (const cf::Error&) {
+    // documented refusal of bad input
+  }
+  return 0;
+}

@@ -1,0 +1,146 @@
+// Host-side setup (depth, nearest surface vertex, normals, core mask) and the run driver.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "host/core/error.hpp"
+#include "host/io/mesh_io.hpp"
+#include "host/mesh/normalize.hpp"
+#include "host/mesh/reorder.hpp"
+#include "host/sim/simulation.hpp"
+#include "testutil.hpp"
+
+namespace cf {
+namespace {
+
+// [-1,1]^3 grid of n^3 cubes, 6 tets each (Kuhn split), validated.
+TetMesh cube_mesh(int n) {
+  TetMesh m;
+  const int np = n + 1;
+  m.nodes.resize(np * np * np, 3);
+  auto id = [&](int i, int j, int k) { return (k * np + j) * np + i; };
+  for (int k = 0; k < np; ++k)
+    for (int j = 0; j < np; ++j)
+      for (int i = 0; i < np; ++i) m.nodes.row(id(i, j, k)) << -1 + 2.0 * i / n, -1 + 2.0 * j / n, -1 + 2.0 * k / n;
+  const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  std::vector<index_t> t;
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+        for (const auto& p : perms) {
+          int c[3] = {0, 0, 0};
+          t.push_back(id(i, j, k));
+          for (int s = 0; s < 3; ++s) {
+            c[p[s]] = 1;
+            t.push_back(id(i + c[0], j + c[1], k + c[2]));
+          }
+        }
+  m.tets.resize(static_cast<Eigen::Index>(t.size() / 4), 4);
+  for (size_t e = 0; e < t.size() / 4; ++e)
+    for (int a = 0; a < 4; ++a) m.tets(static_cast<Eigen::Index>(e), a) = t[4 * e + a];
+  m.tet_domain.assign(t.size() / 4, 1);
+  m.reset_input_ids();
+  m.source = "cube_mesh";
+  validate_tet_mesh(m);  // fixes the orientation of half the tets
+  return m;
+}
+
+TEST(SimSetup, DepthIsDistanceToTheBoxSurface) {
+  const TetMesh m = cube_mesh(6);
+  const TetSurface s = extract_surface(m);
+  for (bool exact : {false, true}) {
+    std::vector<SurfVertId> near;
+    const auto d = depth_to_surface_for_nodes(m.nodes, s, exact, &near);
+    for (index_t i = 0; i < m.num_nodes(); ++i) {
+      const double expect = 1.0 - m.nodes.row(i).cwiseAbs().maxCoeff();
+      EXPECT_NEAR(d[i], expect, 1e-12) << "node " << i;
+      EXPECT_NEAR((s.surface.V.row(near[i].v) - m.nodes.row(i)).norm(), expect, 1e-12);
+    }
+  }
+}
+
+TEST(SimSetup, ExactDepthIsBelowVertexDepthOffGrid) {
+  TetMesh m = cube_mesh(4);
+  // move interior nodes off the grid: the nearest surface point is then inside a triangle
+  for (index_t i = 0; i < m.num_nodes(); ++i)
+    if (m.nodes.row(i).cwiseAbs().maxCoeff() < 0.99) m.nodes.row(i) += Eigen::RowVector3d(0.07, -0.05, 0.03);
+  const TetSurface s = extract_surface(m);
+  const auto dv = depth_to_surface_for_nodes(m.nodes, s, false, nullptr);
+  const auto de = depth_to_surface_for_nodes(m.nodes, s, true, nullptr);
+  int strictly = 0;
+  for (index_t i = 0; i < m.num_nodes(); ++i) {
+    const double expect = 1.0 - m.nodes.row(i).cwiseAbs().maxCoeff();
+    EXPECT_NEAR(de[i], expect, 1e-12);
+    EXPECT_LE(de[i], dv[i] + 1e-15);
+    strictly += de[i] < dv[i] - 1e-6;
+  }
+  EXPECT_GT(strictly, 0);
+}
+
+TEST(SimSetup, SolverMeshCarriesNormalsOfTheNearestSurfaceVertexAndCoreMask) {
+  const TetMesh m = cube_mesh(4);
+  const TetSurface s = extract_surface(m);
+  SimConfig cfg;
+  SimSetupInfo info;
+  const SolverMesh sm = build_solver_mesh(m, s, cfg, &info);
+  ASSERT_EQ(sm.node_normal.size(), 3u * m.num_nodes());
+  // node at the centre of the +x face: normal (1, 0, 0)
+  for (index_t i = 0; i < m.num_nodes(); ++i) {
+    const Eigen::RowVector3d x = m.nodes.row(i);
+    if (std::abs(x(0) - 1) < 1e-12 && std::abs(x(1)) < 1e-12 && std::abs(x(2)) < 1e-12) {
+      EXPECT_NEAR(sm.node_normal[3 * i], 1.0, 1e-12);
+    }
+    EXPECT_DOUBLE_EQ(sm.gr[i], cfg.core.gr(x(0), x(1), x(2)));
+  }
+  EXPECT_GT(info.core_nodes, 0);  // the cube's centre is in the core
+  EXPECT_EQ(sm.surf_to_node.size(), s.surf_to_node.size());
+}
+
+TEST(Simulation, BlowUpRaisesNumericalErrorNamingTheStep) {
+  const TetMesh m = cube_mesh(3);
+  SimConfig cfg;
+  cfg.solver.a = 2.0 / 3;
+  cfg.solver.dt = 0.3;  // hopeless
+  cfg.solver.growth.H0 = 0.3;
+  Simulation sim(m, cfg);
+  EXPECT_TRUE(sim.setup_info().dt_above_stable);
+  try {
+    sim.step(200);
+    FAIL() << "no blow-up detected";
+  } catch (const NumericalError& e) {
+    EXPECT_NE(std::string(e.what()).find("step "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("dt_factor"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Simulation, RealBrainMeshRunsFiniteAndDeterministic) {
+  CF_REQUIRE_SHARED(path, "dhcp_fetal_brain.mesh");
+  TetMesh m = load_tet_mesh(path);
+  normalize_mesh(m);
+  reorder_for_locality(m);
+  SimConfig cfg;
+  cfg.solver.block_size = 1024;
+  std::vector<double> x1;
+  for (int threads : {1, 2}) {
+    const int saved = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    Simulation sim(m, cfg);
+    sim.step(40);
+    omp_set_num_threads(saved);
+    EXPECT_EQ(sim.inverted_count(), 0);
+    EXPECT_GT(sim.solver().schedule().num_colours(), 1);
+    const auto& x = sim.solver().x();
+    for (double v : x) ASSERT_TRUE(std::isfinite(v));
+    EXPECT_TRUE(std::isfinite(sim.elastic_energy()));
+    if (threads == 1) x1 = x;
+    else EXPECT_EQ(std::memcmp(x1.data(), x.data(), x.size() * sizeof(double)), 0);
+    EXPECT_TRUE(sim.setup_info().a_estimated);
+    EXPECT_NEAR(sim.dt(), 0.05 * sim.setup_info().a * std::sqrt(0.01 / 5), 1e-15);
+    EXPECT_NEAR(sim.time(), 40 * sim.dt(), 1e-13);
+  }
+}
+
+}  // namespace
+}  // namespace cf
