@@ -55,9 +55,10 @@ struct SolverParams {
   /// baseline build: neither contracts to FMA).
   bool allow_avx512 = true;
   /// Threads used = min(omp_get_max_threads(), max(1, T / min_tets_per_thread)); 0 = no
-  /// limit. Small meshes do not pay ~15 barriers per step on a loaded machine. Results do
-  /// not depend on it (deterministic variants).
-  index_t min_tets_per_thread = 2048;
+  /// limit. A step has ~12 barriers; on the shared 2-core machine a 20k-tet mesh ran 4.4x
+  /// slower on 2 threads than on 1 and a 1e5-tet mesh 5x slower, a 1e6-tet mesh 2.3x faster
+  /// (docs/solver.md). Results do not depend on it (deterministic variants).
+  index_t min_tets_per_thread = 100000;
 
   real_t time_step() const;
 };

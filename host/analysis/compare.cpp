@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "host/analysis/smoothing.hpp"
+#include "host/analysis/sparse_cholesky.hpp"
 #include "host/analysis/textures.hpp"
 #include "host/analysis/topology.hpp"
 #include "host/core/error.hpp"
@@ -42,6 +43,11 @@ SurfaceAnalysis analyze_surface(const SurfaceMesh& s, const CompareOptions& opt,
   SurfaceAnalysis r;
   Stopwatch sw;
   r.check = require_valid_surface(s, opt.check);
+  if (s.num_vertices() < opt.eigen.num_pairs + 2)
+    throw DataError("too-small", (s.source.empty() ? std::string("surface") : s.source) + ": " +
+                                     std::to_string(s.num_vertices()) + " vertices are too few for " +
+                                     std::to_string(opt.eigen.num_pairs) +
+                                     " eigenpairs (use a finer surface or fewer eigenpairs)");
   r.times.check = sw.lap();
 
   SurfaceOperators op = assemble_operators(s, opt.operators);
@@ -64,10 +70,11 @@ SurfaceAnalysis analyze_surface(const SurfaceMesh& s, const CompareOptions& opt,
   so.total_time = smooth_time;
   so.steps = opt.smooth_steps;
   so.force_simplicial = opt.eigen.force_simplicial;
-  r.texture = heat_smooth(op.K, Mused, raw, so);
+  SparseCholesky chol;  // shared by smoothing and eigensolver (same pattern: one analysis)
+  r.texture = heat_smooth(op.K, Mused, raw, so, &chol);
   r.times.smoothing = sw.lap();
 
-  r.eig = laplace_beltrami_eigenpairs(op.K, Mused, s.V, opt.eigen);
+  r.eig = laplace_beltrami_eigenpairs(op.K, Mused, s.V, opt.eigen, &chol);
   r.times.eigen = sw.lap();
 
   r.selection = select_eigenfunctions(r.eig, Mused, s.V, adj, opt.selection);
@@ -96,13 +103,10 @@ SurfaceAnalysis analyze_surface(const SurfaceMesh& s, const CompareOptions& opt,
 
 CompareResult compare_surfaces(const SurfaceMesh& A, const SurfaceMesh& B, const CompareOptions& opt) {
   CompareResult res;
-  if (opt.smooth_time >= 0) {
-    res.smooth_time = opt.smooth_time;
-  } else {
-    // Resolve the default from A's area (checked first so a bad A is reported as such).
-    const SurfaceCheck ca = require_valid_surface(A, opt.check);
-    res.smooth_time = default_smoothing_time(ca.area);
-  }
+  // Both inputs are checked before any heavy work, so a bad B is reported at once.
+  const SurfaceCheck ca = require_valid_surface(A, opt.check);
+  require_valid_surface(B, opt.check);
+  res.smooth_time = opt.smooth_time >= 0 ? opt.smooth_time : default_smoothing_time(ca.area);
   res.a = analyze_surface(A, opt, res.smooth_time);
   res.b = analyze_surface(B, opt, res.smooth_time);
 

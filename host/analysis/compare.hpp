@@ -77,7 +77,7 @@ struct SurfaceAnalysis {
 };
 
 /// Analyses one surface; `smooth_time` is T in length^2 (already resolved, >= 0). Throws
-/// DataError when the input checks fail.
+/// DataError when the input checks fail (or "too-small": fewer vertices than eigenpairs + 2).
 SurfaceAnalysis analyze_surface(const SurfaceMesh& s, const CompareOptions& opt, real_t smooth_time);
 
 struct CompareResult {

@@ -36,7 +36,7 @@ std::mutex& arpack_mutex() {
 }  // namespace
 
 EigenResult laplace_beltrami_eigenpairs(const SparseMatrix& K, const SparseMatrix& M,
-                                        const MatX3r& V, const EigenOptions& opt) {
+                                        const MatX3r& V, const EigenOptions& opt, SparseCholesky* workspace) {
   const int n = static_cast<int>(K.rows());
   const int nev = opt.num_pairs;
   if (nev < 2) throw UsageError("need at least 2 eigenpairs (got " + std::to_string(nev) + ")");
@@ -61,7 +61,9 @@ EigenResult laplace_beltrami_eigenpairs(const SparseMatrix& K, const SparseMatri
   res.scale = std::sqrt(s2);
   // Memory: M' = s^2 M is applied as s^2 (M x) (no scaled copy), and the factor, the
   // shifted matrix and ARPACK's Lanczos basis are released before the post-checks allocate.
-  auto chol = std::make_unique<SparseCholesky>();
+  std::unique_ptr<SparseCholesky> owned;
+  if (!workspace) owned = std::make_unique<SparseCholesky>();
+  SparseCholesky* chol = workspace ? workspace : owned.get();
   {
     const SparseMatrix A = K - (opt.sigma * s2) * M;
     chol->factor(A, "K - sigma M (shift-invert eigensolver)", opt.force_simplicial);
@@ -142,7 +144,7 @@ EigenResult laplace_beltrami_eigenpairs(const SparseMatrix& K, const SparseMatri
           &lworkl, &info2, 1, 1, 2);
   if (info2 != 0)
     throw NumericalError("ARPACK dseupd failed with info = " + std::to_string(info2));
-  chol.reset();
+  chol->clear();
   v = {};
   workl = {};
   workd = {};

@@ -50,7 +50,12 @@ struct EigenResult {
 /// Solves K u = lambda M u. `V` (#V x 3) gives the centroid recorded in the result (the
 /// eigenpairs do not depend on it). Throws NumericalError when ARPACK fails or does not
 /// converge, UsageError for bad options; post-check failures are reported in the result.
+/// `workspace` (optional): a factorisation object whose symbolic analysis is reused when its
+/// last matrix had the same pattern (e.g. after heat_smooth); it is cleared (memory released)
+/// before the post-checks.
+class SparseCholesky;
 EigenResult laplace_beltrami_eigenpairs(const SparseMatrix& K, const SparseMatrix& M,
-                                        const MatX3r& V, const EigenOptions& opt = {});
+                                        const MatX3r& V, const EigenOptions& opt = {},
+                                        SparseCholesky* workspace = nullptr);
 
 }  // namespace cf::analysis

@@ -11,15 +11,18 @@ namespace cf::analysis {
 real_t default_smoothing_time(real_t area) { return 5e-4 * area / (4.0 * std::numbers::pi); }
 
 void heat_smooth(const SparseMatrix& K, const SparseMatrix& M, Eigen::MatrixXd& U,
-                 const SmoothingOptions& opt) {
+                 const SmoothingOptions& opt, SparseCholesky* workspace) {
   if (opt.steps < 1) throw UsageError("smoothing needs at least 1 step (got " + std::to_string(opt.steps) + ")");
   if (!(opt.total_time >= 0) || !std::isfinite(opt.total_time))
     throw UsageError("smoothing time must be finite and >= 0 (got " + std::to_string(opt.total_time) + ")");
   if (opt.total_time == 0) return;
   const double dtau = opt.total_time / opt.steps;
-  const SparseMatrix A = M + dtau * K;
-  SparseCholesky chol;
-  chol.factor(A, "the smoothing matrix M + dtau K", opt.force_simplicial);
+  SparseCholesky local;
+  SparseCholesky& chol = workspace ? *workspace : local;
+  {
+    const SparseMatrix A = M + dtau * K;
+    chol.factor(A, "the smoothing matrix M + dtau K", opt.force_simplicial);
+  }
   for (int s = 0; s < opt.steps; ++s) {
     Eigen::MatrixXd rhs = M * U;
     U = chol.solve(rhs);
@@ -27,9 +30,9 @@ void heat_smooth(const SparseMatrix& K, const SparseMatrix& M, Eigen::MatrixXd& 
 }
 
 Eigen::VectorXd heat_smooth(const SparseMatrix& K, const SparseMatrix& M, const Eigen::VectorXd& u,
-                            const SmoothingOptions& opt) {
+                            const SmoothingOptions& opt, SparseCholesky* workspace) {
   Eigen::MatrixXd U = u;
-  heat_smooth(K, M, U, opt);
+  heat_smooth(K, M, U, opt, workspace);
   return U.col(0);
 }
 

@@ -24,12 +24,16 @@ struct SmoothingOptions {
 /// sphere of equal area (smoothing length sqrt(2T) = 0.032 R, about 1.6 mm on a 50 mm brain).
 real_t default_smoothing_time(real_t area);
 
-/// Smooths each column of U (#V x m) in place.
+class SparseCholesky;
+
+/// Smooths each column of U (#V x m) in place. `workspace` (optional) is the factorisation
+/// object to use, so that a later factorisation with the same pattern (the eigensolver's
+/// K - sigma M) reuses its symbolic analysis; it holds M + dtau K's factor afterwards.
 void heat_smooth(const SparseMatrix& K, const SparseMatrix& M, Eigen::MatrixXd& U,
-                 const SmoothingOptions& opt);
+                 const SmoothingOptions& opt, SparseCholesky* workspace = nullptr);
 
 /// Convenience for one texture (#V).
 Eigen::VectorXd heat_smooth(const SparseMatrix& K, const SparseMatrix& M, const Eigen::VectorXd& u,
-                            const SmoothingOptions& opt);
+                            const SmoothingOptions& opt, SparseCholesky* workspace = nullptr);
 
 }  // namespace cf::analysis

@@ -15,15 +15,48 @@ struct SparseCholesky::Impl {
 SparseCholesky::SparseCholesky() : impl_(std::make_unique<Impl>()) {}
 SparseCholesky::~SparseCholesky() = default;
 
+namespace {
+std::uint64_t pattern_signature(const SparseMatrix& A) {
+  // FNV-1a over size, nonzeros, column pointers and row indices.
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](std::uint64_t x) {
+    h ^= x;
+    h *= 1099511628211ull;
+  };
+  mix(static_cast<std::uint64_t>(A.rows()));
+  mix(static_cast<std::uint64_t>(A.nonZeros()));
+  for (Eigen::Index j = 0; j <= A.outerSize(); ++j) mix(static_cast<std::uint64_t>(A.outerIndexPtr()[j]));
+  for (Eigen::Index k = 0; k < A.nonZeros(); ++k) mix(static_cast<std::uint64_t>(A.innerIndexPtr()[k]));
+  return h;
+}
+}  // namespace
+
 void SparseCholesky::factor(const SparseMatrix& A, const std::string& what, bool force_simplicial) {
-  if (!force_simplicial) {
-    impl_->cholmod.compute(A);
+  if (!A.isCompressed())
+    throw NumericalError("sparse Cholesky of " + what + ": the matrix must be in compressed storage");
+  const std::uint64_t sig = pattern_signature(A);
+  const CholeskyBackend want =
+      force_simplicial ? CholeskyBackend::EigenSimplicialLDLT : CholeskyBackend::CholmodSupernodal;
+  const bool reuse = analyzed_ && sig == signature_ && backend_ == want;
+  analyzed_ = false;
+  if (want == CholeskyBackend::CholmodSupernodal) {
+    if (!reuse) {
+      impl_->cholmod.analyzePattern(A);
+      ++analyses_;
+    }
+    impl_->cholmod.factorize(A);
     if (impl_->cholmod.info() == Eigen::Success) {
       backend_ = CholeskyBackend::CholmodSupernodal;
+      analyzed_ = true;
+      signature_ = sig;
       return;
     }
   }
-  impl_->ldlt.compute(A);
+  if (!(reuse && want == CholeskyBackend::EigenSimplicialLDLT)) {
+    impl_->ldlt.analyzePattern(A);
+    ++analyses_;
+  }
+  impl_->ldlt.factorize(A);
   if (impl_->ldlt.info() != Eigen::Success)
     throw NumericalError("sparse Cholesky of " + what + " (" + std::to_string(A.rows()) +
                          " unknowns) failed in both CHOLMOD and Eigen SimplicialLDLT: the matrix "
@@ -33,6 +66,16 @@ void SparseCholesky::factor(const SparseMatrix& A, const std::string& what, bool
     throw NumericalError("sparse LDLT of " + what + " has non-positive pivots: the matrix is not "
                          "positive definite");
   backend_ = CholeskyBackend::EigenSimplicialLDLT;
+  // The pattern is remembered only for a requested simplicial factorisation (a CHOLMOD failure
+  // falling back here re-analyses next time).
+  analyzed_ = want == CholeskyBackend::EigenSimplicialLDLT;
+  signature_ = sig;
+}
+
+void SparseCholesky::clear() {
+  impl_ = std::make_unique<Impl>();
+  analyzed_ = false;
+  signature_ = 0;
 }
 
 Eigen::MatrixXd SparseCholesky::solve(const Eigen::MatrixXd& b) const {

@@ -4,6 +4,7 @@
 // CholmodSupport wrapper), with Eigen's SimplicialLDLT as the fallback when CHOLMOD reports
 // failure (or when forced, for testing). A is #n x #n, symmetric; its lower triangle is read.
 #include <Eigen/Core>
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -21,8 +22,19 @@ class SparseCholesky {
   SparseCholesky& operator=(const SparseCholesky&) = delete;
 
   /// Factors A. Throws NumericalError naming `what` when neither backend succeeds (A not
-  /// positive definite). force_simplicial skips CHOLMOD.
+  /// positive definite). force_simplicial skips CHOLMOD. When A has the same sparsity pattern
+  /// as the previous call's matrix (same size, nonzeros and a 64-bit hash of the index arrays)
+  /// the symbolic analysis (fill-reducing ordering: AMD, or METIS on large meshes, which
+  /// costs about as much as the numeric factorisation) is reused and only the numeric
+  /// factorisation is redone: the smoothing matrix M + dtau K and the shifted K - sigma M share
+  /// their pattern.
   void factor(const SparseMatrix& A, const std::string& what, bool force_simplicial = false);
+
+  /// Releases the factor (memory) and forgets the pattern.
+  void clear();
+
+  /// Number of symbolic analyses done so far (for tests of the reuse).
+  int analyses() const { return analyses_; }
 
   /// x = A^-1 b for b with #n rows (any number of columns).
   Eigen::MatrixXd solve(const Eigen::MatrixXd& b) const;
@@ -36,6 +48,9 @@ class SparseCholesky {
   struct Impl;
   std::unique_ptr<Impl> impl_;
   CholeskyBackend backend_ = CholeskyBackend::CholmodSupernodal;
+  bool analyzed_ = false;
+  std::uint64_t signature_ = 0;
+  int analyses_ = 0;
 };
 
 }  // namespace cf::analysis

@@ -31,9 +31,9 @@ void print_bbox(const MatX3r& X, const char* units) {
 }
 
 void info_volume(const std::string& path) {
-  TetMesh mesh = read_tet_mesh(path);
+  ValidateReport vr;
+  TetMesh mesh = load_tet_mesh(path, ValidateOptions{}, &vr);
   const index_t listed = static_cast<index_t>(mesh.file_triangles.rows());
-  ValidateReport vr = validate_tet_mesh(mesh);
   TetSurface surf = extract_surface(mesh);
   fmt::print("file: {}\n", path);
   fmt::print("nodes: {}  tetrahedra: {}  (reoriented to positive volume: {})\n", mesh.num_nodes(), mesh.num_tets(),
@@ -51,9 +51,11 @@ void info_volume(const std::string& path) {
   TetMesh norm = mesh;
   normalize_mesh(norm);
   MeshQuality q = compute_mesh_quality(norm);
-  fmt::print("quality: min dihedral {:.3f} deg (tet {}), radius ratio min {:.4f} mean {:.4f}, min altitude {:.4g} "
-             "(normalised units)\n",
-             q.min_dihedral_deg, q.worst_tet + 1, q.min_radius_ratio, q.mean_radius_ratio, q.min_altitude);
+  // Tet numbers are 1-based in file order (info does not reorder).
+  fmt::print("quality: min dihedral {:.3f} deg (tet {}), radius ratio min {:.4f} (tet {}) mean {:.4f}, "
+             "min altitude {:.4g} (tet {}, normalised units)\n",
+             q.min_dihedral_deg, q.min_dihedral_tet + 1, q.min_radius_ratio, q.worst_tet + 1, q.mean_radius_ratio,
+             q.min_altitude, q.min_altitude_tet + 1);
   fmt::print("radius-ratio histogram (0..1 in 10 bins): {}\n", fmt::join(q.radius_ratio_hist, " "));
   fmt::print("min-dihedral histogram (0..90 deg by 10): {}\n", fmt::join(q.dihedral_hist, " "));
   fmt::print("estimated spacing a (normalised, (mean + min surface edge)/2): {:.6g}\n", estimate_spacing(norm));

@@ -1,5 +1,6 @@
 // `cortexfold simulate MESH --out run.h5 [--steps N | --t-end T] [--snapshot-steps ..]
-//  [--snapshot-t ..] [--perturb AMP,SEED] [--config run.toml] [--set section.key=value ...]`
+//  [--snapshot-t ..] [--perturb AMP,SEED] [--config run.toml] [--set section.key=value ...]
+//  [--checkpoint PATH --checkpoint-every N] [--resume PATH]`
 // Loads, validates, normalises and reorders the mesh, runs the growth solver and writes the
 // HDF5 result (docs/hdf5-schema.md): provenance, the resolved config (TOML as given + JSON
 // with every default), /mesh, and one snapshot per requested step (always step 0 and the last).
@@ -9,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <set>
 
@@ -20,6 +22,7 @@
 #include "host/mesh/reorder.hpp"
 #include "host/output/h5file.hpp"
 #include "host/output/schema.hpp"
+#include "host/sim/checkpoint.hpp"
 #include "host/sim/sim_config.hpp"
 #include "host/sim/simulation.hpp"
 
@@ -28,7 +31,8 @@ namespace cf::cli {
 namespace {
 
 struct SimulateArgs {
-  std::string mesh, out, config, perturb;
+  std::string mesh, out, config, perturb, checkpoint, resume;
+  long long checkpoint_every = 0;
   long long steps = -1;
   double t_end = -1;
   std::vector<long long> snapshot_steps;
@@ -74,6 +78,13 @@ void run_simulate(const SimulateArgs& a) {
   const real_t dt = sim.dt();
   const long long nsteps = a.steps >= 0 ? a.steps : static_cast<long long>(std::ceil(a.t_end / dt - 1e-9));
 
+  if (!a.resume.empty()) {
+    if (!a.perturb.empty()) throw UsageError("--perturb applies to a fresh start, not to --resume");
+    read_checkpoint(a.resume, sim);
+    spdlog::info("resumed from {} at step {} (t = {:.6g})", a.resume, sim.step_count(), sim.time());
+  }
+  if (a.checkpoint_every < 0) throw UsageError("--checkpoint-every must be >= 0");
+  if (a.checkpoint_every > 0 && a.checkpoint.empty()) throw UsageError("--checkpoint-every needs --checkpoint PATH");
   if (!a.perturb.empty()) {
     // AMP,SEED: uniform random displacement in [-AMP a, AMP a]^3 of every node, seeded
     const auto comma = a.perturb.find(',');
@@ -93,7 +104,7 @@ void run_simulate(const SimulateArgs& a) {
     sim.solver().set_state(x, sim.solver().v(), 0.0, 0);
   }
 
-  std::set<long long> snaps{0, nsteps};
+  std::set<long long> snaps{sim.step_count(), nsteps};
   for (long long s : a.snapshot_steps) {
     if (s < 0) throw UsageError("--snapshot-steps: steps must be >= 0");
     if (s <= nsteps) snaps.insert(s);
@@ -112,8 +123,18 @@ void run_simulate(const SimulateArgs& a) {
                "kernels {}",
                a.mesh, mesh.num_nodes(), mesh.num_tets(), surf.surface.num_vertices(), dt, nsteps, nsteps * dt,
                scatter_variant_name(cfg.solver.scatter), sim.solver().schedule().num_colours(), sim.solver().kernel_isa());
+  const long long every = a.checkpoint_every;
+  long long next_ck = every > 0 ? (sim.step_count() / every + 1) * every : std::numeric_limits<long long>::max();
   for (long long target : snaps) {
-    if (target > sim.step_count()) sim.step(static_cast<int>(target - sim.step_count()));
+    if (target < sim.step_count()) continue;
+    while (sim.step_count() < target) {
+      const long long stop = std::min(target, next_ck);
+      sim.step(static_cast<int>(stop - sim.step_count()));
+      if (sim.step_count() == next_ck) {
+        write_checkpoint(a.checkpoint, sim);
+        next_ck += every;
+      }
+    }
     const auto rec = make_record(sim, a.snapshot_nodes);
     h5::write_snapshot(f, rec);
     f.flush();
@@ -136,6 +157,9 @@ void register_simulate(CLI::App& app) {
   sub->add_option("--snapshot-t", args->snapshot_t, "snapshot at these model times (rounded to steps)")->delimiter(',');
   sub->add_flag("--snapshot-nodes", args->snapshot_nodes, "also store all node positions in every snapshot");
   sub->add_option("--perturb", args->perturb, "AMP,SEED: random initial displacement of AMP mesh spacings");
+  sub->add_option("--checkpoint", args->checkpoint, "checkpoint file (rewritten atomically)");
+  sub->add_option("--checkpoint-every", args->checkpoint_every, "write the checkpoint every N steps");
+  sub->add_option("--resume", args->resume, "continue from a checkpoint (same mesh and configuration)");
   sub->add_option("--config", args->config, "TOML run configuration (unknown keys are rejected)");
   sub->add_option("--set", args->sets,
                   "override one parameter, section.key=value (repeatable); keys: see docs/solver.md");
@@ -149,6 +173,9 @@ void register_simulate(CLI::App& app) {
     if (args->snapshot_nodes) cl += " --snapshot-nodes";
     if (!args->perturb.empty()) cl += " --perturb " + args->perturb;
     if (!args->config.empty()) cl += " --config " + args->config;
+    if (!args->checkpoint.empty()) cl += " --checkpoint " + args->checkpoint;
+    if (args->checkpoint_every > 0) cl += " --checkpoint-every " + std::to_string(args->checkpoint_every);
+    if (!args->resume.empty()) cl += " --resume " + args->resume;
     for (const auto& s : args->sets) cl += " --set " + s;
     args->command_line = cl;
     run_simulate(*args);

@@ -65,6 +65,10 @@ TetMesh read_tet_mesh(const std::string& path, MeshFormat fmt) {
 }
 
 TetMesh load_tet_mesh(const std::string& path, const ValidateOptions& opt) {
+  return load_tet_mesh(path, opt, nullptr);
+}
+
+TetMesh load_tet_mesh(const std::string& path, const ValidateOptions& opt, ValidateReport* report) {
   MeshSourceInfo info;
   TetMesh m = io_detail::read_tet_mesh_with_info(path, MeshFormat::Auto, info);
   const ValidateReport rep = validate_tet_mesh(m, opt, info);
@@ -72,6 +76,7 @@ TetMesh load_tet_mesh(const std::string& path, const ValidateOptions& opt) {
     spdlog::info("{}: reoriented {} of {} tets (negative signed volume in file order; last two node ids swapped)",
                  path, rep.reoriented, m.num_tets());
   }
+  if (report) *report = rep;
   return m;
 }
 

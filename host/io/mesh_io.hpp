@@ -30,6 +30,8 @@ TetMesh read_tet_mesh(const std::string& path, MeshFormat fmt = MeshFormat::Auto
 
 /// read_tet_mesh + validate_tet_mesh.
 TetMesh load_tet_mesh(const std::string& path, const ValidateOptions& opt = {});
+/// The same, also returning what validation repaired (e.g. the number of reoriented tets).
+TetMesh load_tet_mesh(const std::string& path, const ValidateOptions& opt, ValidateReport* report);
 
 /// A named per-node or per-tet scalar or vector field for VTU output.
 struct MeshField {

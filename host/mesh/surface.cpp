@@ -115,9 +115,18 @@ TetSurface extract_surface(const TetMesh& mesh) {
                    ") is not a face of exactly one tetrahedron";
         }
       }
-      if (detail.empty()) {
-        detail = "the file lists " + std::to_string(listed.size()) + " boundary triangles but the tetrahedra have " +
-                 std::to_string(derived.size()) + " boundary faces";
+      for (size_t f = 0; f + 1 < listed_sorted.size() && detail.empty(); ++f) {
+        if (listed_sorted[f] == listed_sorted[f + 1]) {
+          detail = "triangle (nodes " + std::to_string(listed_sorted[f][0] + 1) + ", " +
+                   std::to_string(listed_sorted[f][1] + 1) + ", " + std::to_string(listed_sorted[f][2] + 1) +
+                   ") is listed twice";
+        }
+      }
+      for (size_t f = 0; f < derived.size() && detail.empty(); ++f) {
+        if (!std::binary_search(listed_sorted.begin(), listed_sorted.end(), derived[f])) {
+          detail = "boundary face (nodes " + std::to_string(derived[f][0] + 1) + ", " + std::to_string(derived[f][1] + 1) +
+                   ", " + std::to_string(derived[f][2] + 1) + ") is missing from the file's triangle list";
+        }
       }
       throw_data_error("surface-mismatch", mesh.source, 0,
                        detail + "; remove the triangle list or regenerate it from the tetrahedra");

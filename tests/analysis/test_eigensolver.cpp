@@ -26,11 +26,14 @@ TEST_P(SphereSpectrum, Icosphere10242MatchesLTimesLPlusOne) {
   const SurfaceMesh s = make_icosphere(5);
   const SurfaceOperators op = assemble_operators(s);
   EigenOptions eo;
-  eo.num_pairs = 16;  // lambda_0 and the l = 1, 2, 3 multiplets (3 + 5 + 7)
+  // lambda_0 and the l = 1, 2, 3 multiplets (3 + 5 + 7) are k = 0..15; asking for 20 gives
+  // Lanczos room to resolve all 7 copies of l = 3 (single-vector Lanczos finds repeated
+  // eigenvalues only through rounding, so the multiplet at the edge of the request can lose a copy).
+  eo.num_pairs = 20;
   eo.force_simplicial = GetParam();
   const EigenResult eig = laplace_beltrami_eigenpairs(op.K, op.M, s.V, eo);
   EXPECT_EQ(eig.backend, GetParam() ? "eigen-simplicial-ldlt" : "cholmod-supernodal");
-  ASSERT_EQ(eig.values.size(), 16);
+  ASSERT_EQ(eig.values.size(), 20);
   EXPECT_LT(std::abs(eig.values[0]), 1e-6 * eig.values[1]);
   double max_err[4] = {0, 0, 0, 0};
   for (int k = 1; k <= 15; ++k) {
@@ -53,7 +56,7 @@ TEST_P(SphereSpectrum, Icosphere10242MatchesLTimesLPlusOne) {
   EXPECT_LT(eig.orthonormality_error, 1e-10);
   EXPECT_TRUE(eig.checks_passed);
   const Eigen::MatrixXd G = eig.vectors.transpose() * (op.M * eig.vectors);
-  EXPECT_LT((G - Eigen::MatrixXd::Identity(16, 16)).cwiseAbs().maxCoeff(), 1e-10);
+  EXPECT_LT((G - Eigen::MatrixXd::Identity(20, 20)).cwiseAbs().maxCoeff(), 1e-10);
 }
 
 INSTANTIATE_TEST_SUITE_P(Backend, SphereSpectrum, ::testing::Values(false, true),
@@ -71,9 +74,11 @@ TEST(Eigensolver, EigenvaluesScaleWithInverseSquaredLength) {
   const EigenResult eb = laplace_beltrami_eigenpairs(ob.K, ob.M, b.V, eo);
   for (int k = 1; k < 8; ++k) EXPECT_NEAR(eb.values[k] * 9.0, ea.values[k], 1e-9 * ea.values[k]);
   EXPECT_NEAR(eb.centroid.x() - 3.0 * ea.centroid.x(), 100.0, 1e-9);
-  // Same vertex ids: eigenvectors agree up to the 1/3 scale of M-normalisation.
-  for (int k = 1; k < 8; ++k)
-    EXPECT_LT((3.0 * eb.vectors.col(k) - ea.vectors.col(k)).cwiseAbs().maxCoeff(), 1e-6) << k;
+  // Same vertex ids: eigenvectors agree up to the 1/3 scale of M-normalisation and a sign.
+  for (int k = 1; k < 8; ++k) {
+    const double sgn = eb.vectors.col(k).dot(ea.vectors.col(k)) < 0 ? -1.0 : 1.0;
+    EXPECT_LT((3.0 * sgn * eb.vectors.col(k) - ea.vectors.col(k)).cwiseAbs().maxCoeff(), 1e-6) << k;
+  }
 }
 
 TEST(Eigensolver, ConcurrentCallsAreSerialised) {

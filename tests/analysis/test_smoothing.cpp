@@ -9,6 +9,7 @@
 #include "host/analysis/icosphere.hpp"
 #include "host/analysis/operators.hpp"
 #include "host/analysis/smoothing.hpp"
+#include "host/analysis/sparse_cholesky.hpp"
 #include "host/analysis/textures.hpp"
 
 using namespace cf;
@@ -90,4 +91,26 @@ TEST(Smoothing, ZeroTimeIsIdentityAndBadOptionsRefused) {
   so.total_time = 1;
   so.steps = 0;
   EXPECT_THROW(heat_smooth(op.K, op.M, u, so), UsageError);
+}
+
+TEST(SparseCholesky, ReusesTheSymbolicAnalysisForTheSamePattern) {
+  const SurfaceMesh s = make_brainlike_surface(3);
+  const SurfaceOperators op = assemble_operators(s);
+  for (bool simplicial : {false, true}) {
+    SparseCholesky chol;
+    const SparseMatrix A1 = op.M + 0.01 * op.K, A2 = op.K + 0.5 * op.M;
+    const Eigen::VectorXd b = s.V.col(0);
+    chol.factor(A1, "A1", simplicial);
+    const Eigen::VectorXd x1 = chol.solve(b);
+    chol.factor(A2, "A2", simplicial);
+    const Eigen::VectorXd x2 = chol.solve(b);
+    EXPECT_EQ(chol.analyses(), 1);
+    EXPECT_LT((A1 * x1 - b).norm(), 1e-12 * b.norm());
+    EXPECT_LT((A2 * x2 - b).norm(), 1e-12 * b.norm());
+    // A different pattern (lumped mass: diagonal only) is analysed afresh.
+    const SparseMatrix A3 = diagonal_matrix(op.ML);
+    chol.factor(A3, "A3", simplicial);
+    EXPECT_EQ(chol.analyses(), 2);
+    EXPECT_LT((A3 * chol.solve(b) - b).norm(), 1e-12 * b.norm());
+  }
 }

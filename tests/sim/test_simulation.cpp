@@ -122,6 +122,7 @@ TEST(Simulation, RealBrainMeshRunsFiniteAndDeterministic) {
   reorder_for_locality(m);
   SimConfig cfg;
   cfg.solver.block_size = 1024;
+  cfg.solver.min_tets_per_thread = 0;  // really run 2 threads on this 20k-tet mesh
   std::vector<double> x1;
   for (int threads : {1, 2}) {
     const int saved = omp_get_max_threads();

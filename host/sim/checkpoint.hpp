@@ -1,0 +1,23 @@
+#pragma once
+// Checkpoints of a growth run: the dynamic state (x, v as #N x 3 float64 row-major, internal
+// node order; t; step) plus what must match on resume (node and tet counts, dt, the resolved
+// config JSON). Written atomically through cf::h5::File (temp + rename). Resuming restores the
+// state bit-exactly: every other quantity is a function of (x, v, t) and the mesh, and contact
+// lists rebuilt at the restored x give the same active pairs (docs/solver.md), so a resumed
+// run reproduces the uninterrupted one bit for bit.
+//
+// Layout: /checkpoint/x (#N x 3), /checkpoint/v (#N x 3), attributes on /checkpoint:
+// t (double), step (int64), dt (double), num_nodes, num_tets (int64), config_json (string).
+#include <filesystem>
+
+#include "host/sim/simulation.hpp"
+
+namespace cf {
+
+void write_checkpoint(const std::filesystem::path& path, const Simulation& sim);
+
+/// Restores x, v, t, step into sim. Throws DataError naming the file when the checkpoint does
+/// not belong to this mesh (node/tet counts) or dt differs (a different config).
+void read_checkpoint(const std::filesystem::path& path, Simulation& sim);
+
+}  // namespace cf
