@@ -85,7 +85,7 @@ cortexfold_add_library(cortexfold_output host/output
 cortexfold_add_library(cortexfold_analysis host/analysis
   PUBLIC cortexfold_mesh cortexfold_io PRIVATE cortexfold_cholmod PkgConfig::ARPACK)
 cortexfold_add_library(cortexfold_sim host/sim
-  PUBLIC cortexfold_mesh cortexfold_io cortexfold_output cortexfold_kernels)
+  PUBLIC cortexfold_mesh cortexfold_io cortexfold_output cortexfold_kernels cortexfold_analysis)
 cortexfold_add_library(cortexfold_study host/study
   PUBLIC cortexfold_sim cortexfold_analysis cortexfold_gen)
 

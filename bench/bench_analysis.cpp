@@ -62,7 +62,11 @@ int main(int argc, char** argv) {
     CompareOptions opt;
     opt.eigen.num_pairs = eigenpairs;
     const double T = default_smoothing_time(4.0 * 3.14159);
-    const SurfaceAnalysis b = analyze_surface(B, opt, T);  // untimed: the other side
+    SurfaceAnalysis b = analyze_surface(B, opt, T);  // untimed: the other side
+    // Only B's map, texture and vertex areas are needed for the resampling: drop its
+    // eigenvectors so the peak RSS measures one surface's analysis plus B's map.
+    b.eig.vectors.resize(0, 0);
+    b.selection.aligned.resize(0, 0);
     const auto t0 = std::chrono::steady_clock::now();
     const SurfaceAnalysis a = analyze_surface(A, opt, T);
     const auto t1 = std::chrono::steady_clock::now();

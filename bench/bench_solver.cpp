@@ -4,11 +4,13 @@
 // figures wanted are rates per thread and per CPU-second, printed as greppable lines).
 //
 //   bench_solver [--smoke] [--sizes 1e5,1e6] [--threads 1,2] [--variants block,element,atomic,thread-buffers]
-//                [--seconds S] [--gmsh] [--baseline-isa]
+//                [--seconds S] [--grid] [--isa avx512|avx2|baseline] [--min-tets-per-thread N]
 //
-// Mesh: a structured grid of cubes (6 tets each, Kuhn split) clipped to the ellipsoid with
-// semi-axes (1, 0.8, 0.7) (cubes whose centre is inside), normalised and RCM-reordered like a
-// real input; --gmsh uses cf::generate_ellipsoid instead (slow to mesh at 1e6).
+// Mesh (default): cf::generate_ellipsoid (gmsh HXT, uniform h) with semi-axes (1, 0.8, 0.7),
+// h chosen so that the tet count is roughly the requested one (HXT interior tets have a mean
+// edge ~1.4 h, measured: the regular-tet estimate with h' = 1.4 h), normalised and
+// RCM-reordered like a real input. --grid: a structured grid of cubes (6 tets each, Kuhn split)
+// clipped to the same ellipsoid (cubes whose centre is inside); meshes instantly.
 // Output, one line per run:
 //   PERFORMANCE tets=... variant=... threads=... isa=... colours=... steps=... tet_steps_per_s=...
 //     per_thread=... per_cpu_s=... bytes_per_tet=... volumes=..% nodal=..% forces=..% contact=..% update=..% rebuild=..%
@@ -95,7 +97,9 @@ std::vector<std::string> split(const std::string& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool smoke = false, use_gmsh = false, baseline = false;
+  bool smoke = false, use_gmsh = true;
+  std::string isa = "avx512";
+  long min_tets_per_thread = 0;
   std::vector<double> sizes = {1e5, 1e6};
   std::vector<int> threads = {1, 2};
   std::vector<std::string> variants = {"block", "element", "atomic", "thread-buffers"};
@@ -110,8 +114,11 @@ int main(int argc, char** argv) {
       return argv[++i];
     };
     if (a == "--smoke") smoke = true;
+    else if (a == "--grid") use_gmsh = false;
     else if (a == "--gmsh") use_gmsh = true;
-    else if (a == "--baseline-isa") baseline = true;
+    else if (a == "--isa") isa = next();
+    else if (a == "--baseline-isa") isa = "baseline";
+    else if (a == "--min-tets-per-thread") min_tets_per_thread = std::stol(next());
     else if (a == "--seconds") seconds = std::stod(next());
     else if (a == "--sizes") { sizes.clear(); for (auto& s : split(next())) sizes.push_back(std::stod(s)); }
     else if (a == "--threads") { threads.clear(); for (auto& s : split(next())) threads.push_back(std::stoi(s)); }
@@ -131,7 +138,8 @@ int main(int argc, char** argv) {
       if (use_gmsh) {
         cf::EllipsoidSpec spec;
         spec.a = 1.0; spec.b = 0.8; spec.c = 0.7;
-        spec.h = std::cbrt(6 * std::sqrt(2.0) * (4.0 / 3.0 * M_PI * 0.56) / target);  // regular-tet volume h^3/(6 sqrt 2)
+        // regular-tet volume (1.4 h)^3 / (6 sqrt 2): HXT's interior edges are ~1.4 h long
+        spec.h = std::cbrt(6 * std::sqrt(2.0) * (4.0 / 3.0 * M_PI * 0.56) / target) / 1.4;
         mesh = cf::generate_ellipsoid(spec);
       } else {
         mesh = clipped_grid_ellipsoid(target);
@@ -148,8 +156,9 @@ int main(int argc, char** argv) {
           std::fprintf(stderr, "bench_solver: unknown variant %s\n", vname.c_str());
           return 2;
         }
-        cfg.solver.allow_avx512 = !baseline;
-        cfg.solver.min_tets_per_thread = 0;
+        cfg.solver.allow_avx512 = isa == "avx512";
+        cfg.solver.allow_avx2 = isa != "baseline";
+        cfg.solver.min_tets_per_thread = static_cast<cf::index_t>(min_tets_per_thread);
         // mesh spacing of the normalised mesh: mean surface edge length
         double el = 0;
         const auto& F = surf.surface.F;
@@ -174,11 +183,14 @@ int main(int argc, char** argv) {
           const auto& pt = s.phase_times();
           const double tot = pt.total() > 0 ? pt.total() : 1;
           const double rate = T * steps / wall;
+          const int used = min_tets_per_thread > 0
+                               ? std::max(1, std::min<int>(nt, static_cast<int>(mesh.num_tets() / min_tets_per_thread)))
+                               : nt;
           std::printf(
-              "PERFORMANCE tets=%d variant=%s threads=%d isa=%s colours=%d steps=%d tet_steps_per_s=%.4g "
+              "PERFORMANCE tets=%d variant=%s threads=%d used=%d isa=%s colours=%d steps=%d tet_steps_per_s=%.4g "
               "per_thread=%.4g per_cpu_s=%.4g bytes_per_tet=%.1f volumes=%.1f%% nodal=%.1f%% forces=%.1f%% "
               "contact=%.1f%% update=%.1f%% rebuild=%.1f%% rebuilds=%d inverted=%d\n",
-              mesh.num_tets(), vname.c_str(), nt, s.kernel_isa(), s.schedule().num_colours(), steps, rate, rate / nt,
+              mesh.num_tets(), vname.c_str(), nt, used, s.kernel_isa(), s.schedule().num_colours(), steps, rate, rate / used,
               T * steps / cpu, static_cast<double>(s.state_bytes()) / T, 100 * pt.volumes / tot, 100 * pt.nodal_j / tot,
               100 * pt.forces / tot, 100 * pt.contact / tot, 100 * pt.update / tot, 100 * pt.rebuild / tot,
               s.contact().num_rebuilds(), s.stats().inverted);

@@ -243,13 +243,12 @@ size64_t ContactState::bytes() const {
 }
 
 void ContactState::compute_pair_forces_for_surf_verts(const real_t* x, const real_t* vn0, const real_t* gr,
-                                                      real_t rho, real_t K, real_t dt) {
+                                                      real_t rho, real_t K, real_t dt, bool nowait) {
   const index_t ns = num_surf_verts();
   // f = kc a^2 (r - hc)/hc (q - p)/r  is a spring of stiffness kc a^2 / hc [force/length].
   const real_t k_nominal = params_.kc_factor * K * a_ * a_ / hc_;
   const real_t k_mass = 1.0 / (4.0 * dt * dt);  // times m_min
-#pragma omp for schedule(static)
-  for (index_t s = 0; s < ns; ++s) {
+  auto one_vertex = [&](index_t s) {
     const index_t pn = surf_to_node_[static_cast<size_t>(s)];
     const Vec3 p = node_pos(x, pn);
     Vec3 fp = Vec3::Zero();
@@ -283,6 +282,13 @@ void ContactState::compute_pair_forces_for_surf_verts(const real_t* x, const rea
     }
     real_t* sf = &self_f_[3 * static_cast<size_t>(s)];
     sf[0] = fp(0); sf[1] = fp(1); sf[2] = fp(2);
+  };
+  if (nowait) {
+#pragma omp for schedule(static) nowait
+    for (index_t s = 0; s < ns; ++s) one_vertex(s);
+  } else {
+#pragma omp for schedule(static)
+    for (index_t s = 0; s < ns; ++s) one_vertex(s);
   }
 }
 

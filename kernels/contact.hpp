@@ -79,8 +79,9 @@ class ContactState {
 
   // ---- called from inside an OpenMP parallel region (orphaned `omp for`, barrier at end) ----
   /// Per-pair penalty forces. x #N x 3, vn0 #N grown reference nodal volume, gr #N core mask.
+  /// nowait: no barrier at the end (the caller has one before reading the pair slots).
   void compute_pair_forces_for_surf_verts(const real_t* x, const real_t* vn0, const real_t* gr, real_t rho,
-                                          real_t K, real_t dt);
+                                          real_t K, real_t dt, bool nowait = false);
   /// Sums the pair forces of each surface vertex (own + corner roles) and the midplane force,
   /// adds them to f (#N x 3).
   void add_forces_for_surf_verts(const real_t* x, real_t K, real_t* f);

@@ -17,6 +17,7 @@ namespace {
 constexpr index_t kBatch = kElemBatch;
 enum Mode : int { kDirect = kScatterDirect, kAtomic = kScatterAtomic, kThreadBuf = 2 };
 bool cpu_has_avx512();
+bool cpu_has_avx2();
 }  // namespace
 
 real_t SolverParams::time_step() const { return dt > 0 ? dt : dt_factor * a * std::sqrt(rho / law.K); }
@@ -47,13 +48,13 @@ GrowthSolver::GrowthSolver(const SolverMesh& m, const SolverParams& params) : p_
   }
 
   tets_.resize(4 * T);
-  a0inv_.resize(9 * T);
-  v0_.resize(T);
-  nrm_.resize(3 * T);
-  ybar_.resize(T);
-  grbar_.resize(T);
-  g_.assign(T, 1.0);
-  gm_.assign(T, 0.0);
+  const size_t ntiles = (T + kBatch - 1) / kBatch;
+  pack_.assign(ntiles * kPackTile, 0.0);
+  auto pk = [&](size_t k, int c) -> real_t& { return pack_[(k / kBatch) * kPackTile + static_cast<size_t>(c) * kBatch + k % kBatch]; };
+  for (size_t k = T; k < ntiles * kBatch; ++k) {  // padding lanes: identity A0^-1, n = e_z
+    pk(k, kPackA0inv + 0) = pk(k, kPackA0inv + 4) = pk(k, kPackA0inv + 8) = 1.0;
+    pk(k, kPackN + 2) = 1.0;
+  }
   for (size_t k = 0; k < T; ++k) {
     const size_t e = static_cast<size_t>(sched_.perm[k]);
     Vec3 X[4], nsum = Vec3::Zero(), nfirst = Vec3::Zero();
@@ -79,27 +80,31 @@ GrowthSolver::GrowthSolver(const SolverMesh& m, const SolverParams& params) : p_
                                   " has non-positive volume; validate and reorient the mesh first");
     const Mat3 Ai = A0.inverse();
     for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) a0inv_[static_cast<size_t>(3 * r + c) * T + k] = Ai(r, c);
-    v0_[k] = det / 6.0;
+      for (int c = 0; c < 3; ++c) pk(k, kPackA0inv + 3 * r + c) = Ai(r, c);
+    pk(k, kPackV0) = det / 6.0;
     Vec3 n = nsum.norm() > 1e-12 ? nsum.normalized() : nfirst;
     if (n.squaredNorm() == 0) n = Vec3(0, 0, 1);  // all four normals zero: no surface info (documented)
     n.normalize();
-    for (int c = 0; c < 3; ++c) nrm_[static_cast<size_t>(c) * T + k] = n(c);
-    ybar_[k] = ysum / 4;
-    grbar_[k] = gsum / 4;
+    for (int c = 0; c < 3; ++c) pk(k, kPackN + c) = n(c);
+    pk(k, kPackYbar) = ysum / 4;
+    pk(k, kPackGrbar) = gsum / 4;
   }
 
   x_ = m.x0;
   v_.assign(3 * N, 0.0);
-  f_.assign(3 * N, 0.0);
-  vn_.assign(N, 0.0);
-  vn0_.assign(N, 0.0);
+  for (int b = 0; b < 2; ++b) {
+    f_[b].assign(3 * N, 0.0);
+    vn_[b].assign(N, 0.0);
+    vn0_[b].assign(N, 0.0);
+  }
+  cur_ = 0;
+  next_zeroed_ = true;
   jn_.assign(N, 1.0);
   gr_ = m.gr;
   blk_inv_.assign(static_cast<size_t>(sched_.num_blocks()), 0);
   blk_deg_.assign(static_cast<size_t>(sched_.num_blocks()), 0);
   dt_ = p_.time_step();
-  avx512_ = p_.allow_avx512 && cpu_has_avx512();
+  isa_ = p_.allow_avx512 && cpu_has_avx512() ? 2 : p_.allow_avx2 && cpu_has_avx2() ? 1 : 0;
   if (p_.contact.enabled && !m.surf_to_node.empty())
     contact_.init(m.surf_to_node, m.surf_faces, x_.data(), p_.a, p_.contact);
   compute_forces();
@@ -127,6 +132,15 @@ namespace kbase {
 }  // namespace kbase
 
 #pragma GCC push_options
+#pragma GCC target("avx2")
+// AVX2 without FMA (CI machines without AVX-512); no contraction either way.
+#pragma GCC optimize("fp-contract=off")
+namespace kavx2 {
+#include "kernels/elem_kernels.inl"
+}  // namespace kavx2
+#pragma GCC pop_options
+
+#pragma GCC push_options
 #pragma GCC target("avx2,avx512f,avx512dq,avx512vl")
 // AVX-512F has its own FMA instructions and GCC contracts a*b+c by default in C++: switch
 // contraction off so this build gives the same bits as the baseline one.
@@ -142,28 +156,38 @@ bool cpu_has_avx512() {
   return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
          __builtin_cpu_supports("avx512vl");
 }
+bool cpu_has_avx2() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2");
+}
 
 // Dispatch to one instruction-set build; separate functions so each carries its target.
-void volumes_batch(bool avx, int mode, const ElemArrays& E, const real_t* x, index_t e0, index_t nb,
+template <int M>
+void volumes_batch_m(int isa, const ElemArrays& E, const real_t* x, index_t e0, index_t nb, const ElemScalars& s,
+                     real_t* vn, real_t* vn0) {
+  if (isa == 2) kavx512::volumes_for_elem_batch<M>(E, x, e0, nb, s, vn, vn0);
+  else if (isa == 1) kavx2::volumes_for_elem_batch<M>(E, x, e0, nb, s, vn, vn0);
+  else kbase::volumes_for_elem_batch<M>(E, x, e0, nb, s, vn, vn0);
+}
+template <int M>
+void forces_batch_m(int isa, const ElemArrays& E, const real_t* x, const real_t* vn, const real_t* vn0, index_t e0,
+                    index_t nb, const ElemScalars& s, real_t* f, index_t* inv, index_t* deg) {
+  if (isa == 2) kavx512::forces_for_elem_batch<M>(E, x, vn, vn0, e0, nb, s, f, inv, deg);
+  else if (isa == 1) kavx2::forces_for_elem_batch<M>(E, x, vn, vn0, e0, nb, s, f, inv, deg);
+  else kbase::forces_for_elem_batch<M>(E, x, vn, vn0, e0, nb, s, f, inv, deg);
+}
+void volumes_batch(int isa, int mode, const ElemArrays& E, const real_t* x, index_t e0, index_t nb,
                    const ElemScalars& s, real_t* vn, real_t* vn0) {
-  if (avx) {
-    if (mode == kScatterAtomic) kavx512::volumes_for_elem_batch<kScatterAtomic>(E, x, e0, nb, s, vn, vn0);
-    else kavx512::volumes_for_elem_batch<kScatterDirect>(E, x, e0, nb, s, vn, vn0);
-  } else {
-    if (mode == kScatterAtomic) kbase::volumes_for_elem_batch<kScatterAtomic>(E, x, e0, nb, s, vn, vn0);
-    else kbase::volumes_for_elem_batch<kScatterDirect>(E, x, e0, nb, s, vn, vn0);
-  }
+  if (mode == kScatterAtomic) volumes_batch_m<kScatterAtomic>(isa, E, x, e0, nb, s, vn, vn0);
+  else volumes_batch_m<kScatterDirect>(isa, E, x, e0, nb, s, vn, vn0);
 }
-void forces_batch(bool avx, int mode, const ElemArrays& E, const real_t* x, const real_t* jn, index_t e0, index_t nb,
-                  const ElemScalars& s, real_t* f, index_t* inv, index_t* deg) {
-  if (avx) {
-    if (mode == kScatterAtomic) kavx512::forces_for_elem_batch<kScatterAtomic>(E, x, jn, e0, nb, s, f, inv, deg);
-    else kavx512::forces_for_elem_batch<kScatterDirect>(E, x, jn, e0, nb, s, f, inv, deg);
-  } else {
-    if (mode == kScatterAtomic) kbase::forces_for_elem_batch<kScatterAtomic>(E, x, jn, e0, nb, s, f, inv, deg);
-    else kbase::forces_for_elem_batch<kScatterDirect>(E, x, jn, e0, nb, s, f, inv, deg);
-  }
+void forces_batch(int isa, int mode, const ElemArrays& E, const real_t* x, const real_t* vn, const real_t* vn0,
+                  index_t e0, index_t nb, const ElemScalars& s, real_t* f, index_t* inv, index_t* deg) {
+  if (mode == kScatterAtomic) forces_batch_m<kScatterAtomic>(isa, E, x, vn, vn0, e0, nb, s, f, inv, deg);
+  else forces_batch_m<kScatterDirect>(isa, E, x, vn, vn0, e0, nb, s, f, inv, deg);
 }
+/// Next batch end from e: at most kBatch tets, never crossing a pack tile or `end`.
+inline index_t batch_len(index_t e, index_t end) { return std::min<index_t>(kBatch - e % kBatch, end - e); }
 }  // namespace
 
 // ------------------------------------------------------------------ the step
@@ -191,17 +215,26 @@ void GrowthSolver::run_step_region(bool update) {
   std::fill(blk_inv_.begin(), blk_inv_.end(), 0);
   std::fill(blk_deg_.begin(), blk_deg_.end(), 0);
 
+  t_eval_ = t_;
   const ElemScalars sc{p_.growth.alpha(t_), 1.0 / p_.growth.H(t_), p_.growth.sharpness,
                        p_.growth_mode == GrowthMode::Isotropic ? 1.0 : 0.0, p_.law.K, p_.law.eps, p_.mu_gray,
                        p_.mu_white};
-  const ElemArrays EA{tets_.data(), a0inv_.data(), v0_.data(), nrm_.data(), ybar_.data(), grbar_.data(),
-                      g_.data(), gm_.data(), static_cast<size_t>(nt_)};
+  const ElemArrays EA{tets_.data(), pack_.data(), static_cast<size_t>(nt_)};
   const real_t* xp = x_.data();
-  const bool avx = avx512_;
+  const int isa = isa_;
   const real_t dt = dt_, rho = p_.rho, gamma = p_.gamma;
   const bool do_contact = contact_.enabled();
   double tm[6] = {0, 0, 0, 0, 0, 0};
   const ElemSchedule& S = sched_;
+  // This evaluation writes buffer w; its node update zeroes the other one for the next step.
+  const int w = cur_ ^ 1;
+  const bool zero_first = !next_zeroed_;
+  real_t* vnw = vn_[w].data();
+  real_t* vn0w = vn0_[w].data();
+  real_t* fw = f_[w].data();
+  real_t* vnz = vn_[cur_].data();
+  real_t* vn0z = vn0_[cur_].data();
+  real_t* fz = f_[cur_].data();
 
 #pragma omp parallel num_threads(nthreads)
   {
@@ -218,9 +251,9 @@ void GrowthSolver::run_step_region(bool update) {
         tl = now;
       }
     };
-    real_t* my_vn = vn_.data();
-    real_t* my_vn0 = vn0_.data();
-    real_t* my_f = f_.data();
+    real_t* my_vn = vnw;
+    real_t* my_vn0 = vn0w;
+    real_t* my_f = fw;
     if (mode == kThreadBuf) {
       real_t* base = &tbuf_[static_cast<size_t>(tid) * 5 * N];
       std::fill(base, base + 5 * N, 0.0);
@@ -228,11 +261,14 @@ void GrowthSolver::run_step_region(bool update) {
       my_vn0 = base + N;
       my_f = base + 2 * N;
     }
+    if (zero_first) {  // first evaluation after construction / compute_forces / set_state
 #pragma omp for schedule(static)
-    for (index_t i = 0; i < nn_; ++i) {
-      vn_[static_cast<size_t>(i)] = 0;
-      vn0_[static_cast<size_t>(i)] = 0;
-      f_[3 * static_cast<size_t>(i)] = f_[3 * static_cast<size_t>(i) + 1] = f_[3 * static_cast<size_t>(i) + 2] = 0;
+      for (index_t i = 0; i < nn_; ++i) {
+        const size_t I = static_cast<size_t>(i);
+        vnw[I] = 0;
+        vn0w[I] = 0;
+        fw[3 * I] = fw[3 * I + 1] = fw[3 * I + 2] = 0;
+      }
     }
     // ---- phase 1: element volumes, growth factors -> nodal volumes
     for (index_t c = 0; c < S.num_colours(); ++c) {
@@ -240,9 +276,10 @@ void GrowthSolver::run_step_region(bool update) {
       for (index_t ib = S.colour_begin[static_cast<size_t>(c)]; ib < S.colour_begin[static_cast<size_t>(c) + 1]; ++ib) {
         const index_t b = S.colour_blocks[static_cast<size_t>(ib)];
         const index_t end = S.block_begin[static_cast<size_t>(b) + 1];
-        for (index_t e = S.block_begin[static_cast<size_t>(b)]; e < end; e += kBatch) {
-          const index_t nb = std::min(kBatch, end - e);
-          volumes_batch(avx, mode, EA, xp, e, nb, sc, my_vn, my_vn0);
+        for (index_t e = S.block_begin[static_cast<size_t>(b)]; e < end;) {
+          const index_t nb = batch_len(e, end);
+          volumes_batch(isa, mode, EA, xp, e, nb, sc, my_vn, my_vn0);
+          e += nb;
         }
       }
     }
@@ -254,24 +291,16 @@ void GrowthSolver::run_step_region(bool update) {
           a += tbuf_[static_cast<size_t>(t) * 5 * N + static_cast<size_t>(i)];
           b += tbuf_[static_cast<size_t>(t) * 5 * N + N + static_cast<size_t>(i)];
         }
-        vn_[static_cast<size_t>(i)] = a;
-        vn0_[static_cast<size_t>(i)] = b;
+        vnw[static_cast<size_t>(i)] = a;
+        vn0w[static_cast<size_t>(i)] = b;
       }
     }
     lap(0);
-    // ---- phase 2: nodal J
-    {
-      real_t jmin = std::numeric_limits<real_t>::infinity();
-#pragma omp for schedule(static)
-      for (index_t i = 0; i < nn_; ++i) {
-        const real_t j = vn_[static_cast<size_t>(i)] / vn0_[static_cast<size_t>(i)];
-        jn_[static_cast<size_t>(i)] = j;
-        jmin = std::min(jmin, j);
-      }
-      thr_jmin_[static_cast<size_t>(tid)] = jmin;
-    }
-    lap(1);
-    // ---- phase 3: element stresses -> nodal forces
+    // ---- phase 2: contact pair forces (reads x and the complete vn0 only; writes per-pair
+    // slots, so no barrier is needed before the element forces)
+    if (do_contact) contact_.compute_pair_forces_for_surf_verts(xp, vn0w, gr_.data(), rho, p_.law.K, dt, true);
+    lap(3);
+    // ---- phase 3: element stresses -> nodal forces (nodal J formed per tet from vn/vn0)
     for (index_t c = 0; c < S.num_colours(); ++c) {
 #pragma omp for schedule(static)
       for (index_t ib = S.colour_begin[static_cast<size_t>(c)]; ib < S.colour_begin[static_cast<size_t>(c) + 1]; ++ib) {
@@ -279,9 +308,10 @@ void GrowthSolver::run_step_region(bool update) {
         const index_t end = S.block_begin[static_cast<size_t>(b) + 1];
         index_t* inv = &blk_inv_[static_cast<size_t>(b)];
         index_t* deg = &blk_deg_[static_cast<size_t>(b)];
-        for (index_t e = S.block_begin[static_cast<size_t>(b)]; e < end; e += kBatch) {
-          const index_t nb = std::min(kBatch, end - e);
-          forces_batch(avx, mode, EA, xp, jn_.data(), e, nb, sc, my_f, inv, deg);
+        for (index_t e = S.block_begin[static_cast<size_t>(b)]; e < end;) {
+          const index_t nb = batch_len(e, end);
+          forces_batch(isa, mode, EA, xp, vnw, vn0w, e, nb, sc, my_f, inv, deg);
+          e += nb;
         }
       }
     }
@@ -291,44 +321,64 @@ void GrowthSolver::run_step_region(bool update) {
         for (int d = 0; d < 3; ++d) {
           real_t a = 0;
           for (int t = 0; t < nthr; ++t) a += tbuf_[static_cast<size_t>(t) * 5 * N + 2 * N + 3 * static_cast<size_t>(i) + d];
-          f_[3 * static_cast<size_t>(i) + d] = a;
+          fw[3 * static_cast<size_t>(i) + d] = a;
         }
     }
     lap(2);
-    // ---- phase 4: contact
-    if (do_contact) {
-      contact_.compute_pair_forces_for_surf_verts(x_.data(), vn0_.data(), gr_.data(), rho, p_.law.K, dt);
-      contact_.add_forces_for_surf_verts(x_.data(), p_.law.K, f_.data());
-    }
+    // ---- phase 4: contact sums into f (every element force is in: barrier above)
+    if (do_contact) contact_.add_forces_for_surf_verts(xp, p_.law.K, fw);
     lap(3);
-    // ---- phase 5: semi-implicit Euler
-    if (update) {
-      real_t vmax2 = 0;
+    // ---- phase 5: nodal J; semi-implicit Euler; zero the other buffer for the next step
+    {
+      real_t vmax2 = 0, jmin = std::numeric_limits<real_t>::infinity();
       index_t bad = 0;
-#pragma omp for schedule(static)
-      for (index_t i = 0; i < nn_; ++i) {
-        const size_t I = static_cast<size_t>(i);
-        const real_t vol0 = vn0_[I];
-        const real_t inv_m = dt / (rho * vol0);
-        real_t sp2 = 0;
-        bool ok = true;
-        for (int d = 0; d < 3; ++d) {
-          real_t& vv = v_[3 * I + static_cast<size_t>(d)];
-          vv += (f_[3 * I + static_cast<size_t>(d)] - gamma * vol0 * vv) * inv_m;
-          real_t& xx = x_[3 * I + static_cast<size_t>(d)];
-          xx += vv * dt;
-          sp2 += vv * vv;
-          ok = ok && std::isfinite(vv) && std::isfinite(xx);
+      if (update) {
+#pragma omp for schedule(static) nowait
+        for (index_t i = 0; i < nn_; ++i) {
+          const size_t I = static_cast<size_t>(i);
+          const real_t vol0 = vn0w[I];
+          const real_t j = vnw[I] / vol0;
+          jn_[I] = j;
+          jmin = std::min(jmin, j);
+          const real_t inv_m = dt / (rho * vol0);
+          real_t sp2 = 0;
+          bool ok = true;
+          for (int d = 0; d < 3; ++d) {
+            real_t& vv = v_[3 * I + static_cast<size_t>(d)];
+            vv += (fw[3 * I + static_cast<size_t>(d)] - gamma * vol0 * vv) * inv_m;
+            real_t& xx = x_[3 * I + static_cast<size_t>(d)];
+            xx += vv * dt;
+            sp2 += vv * vv;
+            ok = ok && std::isfinite(vv) && std::isfinite(xx);
+          }
+          if (!ok) ++bad;
+          vmax2 = std::max(vmax2, sp2);
+          vnz[I] = 0;
+          vn0z[I] = 0;
+          fz[3 * I] = fz[3 * I + 1] = fz[3 * I + 2] = 0;
         }
-        if (!ok) ++bad;
-        vmax2 = std::max(vmax2, sp2);
+      } else {
+#pragma omp for schedule(static) nowait
+        for (index_t i = 0; i < nn_; ++i) {
+          const size_t I = static_cast<size_t>(i);
+          const real_t j = vnw[I] / vn0w[I];
+          jn_[I] = j;
+          jmin = std::min(jmin, j);
+        }
       }
+      thr_jmin_[static_cast<size_t>(tid)] = jmin;
       thr_vmax_[static_cast<size_t>(tid)] = vmax2;
       thr_bad_[static_cast<size_t>(tid)] = bad;
-      if (do_contact) contact_.mark_moved_for_surf_verts(x_.data(), &thr_moved[static_cast<size_t>(tid)]);
+    }
+    // the surface-vertex loop reads x of other threads' nodes: wait for the update
+    if (update && do_contact) {
+#pragma omp barrier
+      contact_.mark_moved_for_surf_verts(x_.data(), &thr_moved[static_cast<size_t>(tid)]);
     }
     lap(4);
   }
+  cur_ = w;
+  next_zeroed_ = update;
   times_.volumes += tm[0];
   times_.nodal_j += tm[1];
   times_.forces += tm[2];
@@ -381,15 +431,29 @@ void GrowthSolver::set_state(const std::vector<real_t>& x, const std::vector<rea
   compute_forces();
 }
 
+void GrowthSolver::growth_of_tet(size_t k, real_t* g, real_t* gm) const {
+  const ElemScalars sc{p_.growth.alpha(t_eval_), 1.0 / p_.growth.H(t_eval_), p_.growth.sharpness, 0, 0, 0, 0, 0};
+  const real_t* P = pack_.data() + (k / kBatch) * kPackTile + k % kBatch;
+  kbase::growth_for_elem(P[kPackYbar * kBatch], P[kPackGrbar * kBatch], sc, *g, *gm);
+}
+
 std::vector<real_t> GrowthSolver::growth_factor_per_tet() const {
   std::vector<real_t> out(static_cast<size_t>(nt_));
-  for (size_t k = 0; k < out.size(); ++k) out[static_cast<size_t>(sched_.perm[k])] = g_[k];
+  for (size_t k = 0; k < out.size(); ++k) {
+    real_t g, gm;
+    growth_of_tet(k, &g, &gm);
+    out[static_cast<size_t>(sched_.perm[k])] = g;
+  }
   return out;
 }
 
 std::vector<real_t> GrowthSolver::cortex_indicator_per_tet() const {
   std::vector<real_t> out(static_cast<size_t>(nt_));
-  for (size_t k = 0; k < out.size(); ++k) out[static_cast<size_t>(sched_.perm[k])] = gm_[k];
+  for (size_t k = 0; k < out.size(); ++k) {
+    real_t g, gm;
+    growth_of_tet(k, &g, &gm);
+    out[static_cast<size_t>(sched_.perm[k])] = gm;
+  }
   return out;
 }
 
@@ -398,7 +462,6 @@ std::vector<real_t> GrowthSolver::cortex_indicator_per_tet() const {
 real_t GrowthSolver::elastic_energy() {
   compute_forces();  // g, gm, vn0, jn at the current x and t
   const NeoHookean dev{0.0, p_.law.eps};
-  const size_t T = static_cast<size_t>(nt_);
   const bool iso = p_.growth_mode == GrowthMode::Isotropic;
   std::vector<real_t> blk(static_cast<size_t>(sched_.num_blocks()), 0.0);
 #pragma omp parallel for schedule(static) num_threads(threads_for_run())
@@ -413,13 +476,16 @@ real_t GrowthSolver::elastic_energy() {
       }
       Mat3 A, Ai;
       for (int j = 0; j < 3; ++j) A.col(j) = X[j + 1] - X[0];
+      const real_t* P = pack_.data() + (e / kBatch) * kPackTile + e % kBatch;
       for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) Ai(r, c) = a0inv_[static_cast<size_t>(3 * r + c) * T + e];
-      const Vec3 n(nrm_[e], nrm_[T + e], nrm_[2 * T + e]);
-      const real_t g = g_[e], gn = iso ? g : 1.0;
+        for (int c = 0; c < 3; ++c) Ai(r, c) = P[(kPackA0inv + 3 * r + c) * kBatch];
+      const Vec3 n(P[kPackN * kBatch], P[(kPackN + 1) * kBatch], P[(kPackN + 2) * kBatch]);
+      real_t g, gm;
+      growth_of_tet(e, &g, &gm);
+      const real_t gn = iso ? g : 1.0;
       const Mat3 Ginv = (1.0 / g) * Mat3::Identity() + (1.0 / gn - 1.0 / g) * n * n.transpose();
-      const real_t mu = p_.mu_white + (p_.mu_gray - p_.mu_white) * gm_[e];
-      sum += g * g * gn * v0_[e] * dev.energy(A * Ai * Ginv, mu);
+      const real_t mu = p_.mu_white + (p_.mu_gray - p_.mu_white) * gm;
+      sum += g * g * gn * P[kPackV0 * kBatch] * dev.energy(A * Ai * Ginv, mu);
     }
     blk[static_cast<size_t>(b)] = sum;
   }
@@ -427,7 +493,7 @@ real_t GrowthSolver::elastic_energy() {
   for (real_t s : blk) E += s;
   for (index_t i = 0; i < nn_; ++i) {
     const real_t d = jn_[static_cast<size_t>(i)] - 1.0;
-    E += 0.5 * p_.law.K * vn0_[static_cast<size_t>(i)] * d * d;
+    E += 0.5 * p_.law.K * vn0_[cur_][static_cast<size_t>(i)] * d * d;
   }
   return E;
 }
@@ -436,7 +502,7 @@ real_t GrowthSolver::kinetic_energy() const {
   real_t E = 0;
   for (index_t i = 0; i < nn_; ++i) {
     const size_t I = static_cast<size_t>(i);
-    E += 0.5 * p_.rho * vn0_[I] * (v_[3 * I] * v_[3 * I] + v_[3 * I + 1] * v_[3 * I + 1] + v_[3 * I + 2] * v_[3 * I + 2]);
+    E += 0.5 * p_.rho * vn0_[cur_][I] * (v_[3 * I] * v_[3 * I] + v_[3 * I + 1] * v_[3 * I + 1] + v_[3 * I + 2] * v_[3 * I + 2]);
   }
   return E;
 }
@@ -473,8 +539,8 @@ StableStepReport GrowthSolver::stable_step() const {
 
 size64_t GrowthSolver::state_bytes() const {
   auto v = [](const auto& c) { return static_cast<size64_t>(c.size() * sizeof(c[0])); };
-  return v(tets_) + v(a0inv_) + v(v0_) + v(nrm_) + v(ybar_) + v(grbar_) + v(g_) + v(gm_) + v(x_) + v(v_) + v(f_) +
-         v(vn_) + v(vn0_) + v(jn_) + v(gr_) + v(blk_inv_) + v(blk_deg_) + v(tbuf_) + v(sched_.perm) +
+  return v(tets_) + v(pack_) + v(x_) + v(v_) + v(f_[0]) + v(f_[1]) + v(vn_[0]) + v(vn_[1]) + v(vn0_[0]) +
+         v(vn0_[1]) + v(jn_) + v(gr_) + v(blk_inv_) + v(blk_deg_) + v(tbuf_) + v(sched_.perm) +
          v(sched_.block_begin) + v(sched_.colour_begin) + v(sched_.colour_blocks) + contact_.bytes();
 }
 

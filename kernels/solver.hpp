@@ -1,25 +1,26 @@
 #pragma once
 // The explicit growth solver of model.md §3-5 (kernel side: no I/O, no logging, no host/).
 //
-// State, structure of arrays (N nodes, T tets; "schedule order" = the element order of the
-// scatter schedule, identical to the input order except for ElementColoured):
+// State (N nodes, T tets; "schedule order" = the element order of the scatter schedule,
+// identical to the input order except for ElementColoured):
 //   per tet (schedule order), precomputed once:
 //     tets_   T x 4   node ids, row-major
-//     a0inv_  9 x T   A0^{-1} component-major: a0inv_[(3 r + c) T + e] = (A0^{-1})_{rc},
-//                     A0 = [X1-X0, X2-X0, X3-X0]
-//     v0_     T       rest volume det(A0)/6 > 0
-//     nrm_    3 x T   growth normal n_e (unit), component-major
-//     ybar_, grbar_ T mean depth / mean core mask of the 4 nodes
-//   per tet, per step: g_ (tangential growth factor), gm_ (cortex indicator)
-//   per node: x_, v_, f_ N x 3 row-major; vn_, vn0_ (current / grown reference nodal volume),
-//             jn_ = vn_/vn0_, gr_ (core mask)
-// Sign conventions: f_ is the force ON the node (f = -dE/dx); tets positive (det A0 > 0).
+//     pack_   tiles of kElemBatch tets x 15 components (AoSoA, elem_kernels.hpp): A0^{-1}
+//             (A0 = [X1-X0, X2-X0, X3-X0]), growth normal n_e (unit), rest volume det(A0)/6 > 0,
+//             ybar / grbar (mean depth / core mask of the 4 nodes); one stream per batch
+//   per tet, per step: nothing is stored (g, gm are recomputed where needed)
+//   per node: x_, v_ N x 3 row-major; f_, vn_, vn0_ (force, current / grown reference nodal
+//             volume) in two buffers (the step zeroes the next step's buffer in its node update,
+//             which saves a barrier); jn_ = vn_/vn0_; gr_ (core mask)
+// Sign conventions: f is the force ON the node (f = -dE/dx); tets positive (det A0 > 0).
 //
 // Per step (one OpenMP parallel region; barriers only between dependent phases):
-//   1. zero nodal sums; 2. elements: v_e, g_e, gm_e, scatter v_e/4, V0g_e/4 -> vn_, vn0_;
-//   3. nodes: J_i = vn/vn0; 4. elements: F = A A0^-1 G^-1, P (both branches), forces
-//   [f1 f2 f3] = -V0g P Ar^-T, f0 = -(f1+f2+f3), scatter; 5. contact; 6. nodes: semi-implicit
-//   Euler v += (f - gamma Vn0 v)/(rho Vn0) dt, x += v dt, blow-up checks.
+//   1. per colour: elements v_e, g_e, gm_e, scatter v_e/4, V0g_e/4 -> vn, vn0;
+//   2. contact pair forces (needs vn0 for masses; no barrier after it);
+//   3. per colour: elements F = A A0^-1 G^-1, Ja = mean vn/vn0 of the 4 nodes, P (both
+//   branches), forces [f1 f2 f3] = -V0g P Ar^-T, f0 = -(f1+f2+f3), scatter; 4. contact sums into
+//   f; 5. nodes: J_i = vn/vn0, semi-implicit Euler v += (f - gamma Vn0 v)/(rho Vn0) dt,
+//   x += v dt, blow-up checks, zero the other buffer.
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -54,11 +55,12 @@ struct SolverParams {
   /// Use the AVX-512 build of the element kernels when the CPU has it (same bits as the
   /// baseline build: neither contracts to FMA).
   bool allow_avx512 = true;
+  /// Use the AVX2 build (no FMA) when AVX-512 is not used and the CPU has AVX2 (same bits).
+  bool allow_avx2 = true;
   /// Threads used = min(omp_get_max_threads(), max(1, T / min_tets_per_thread)); 0 = no
-  /// limit. A step has ~12 barriers; on the shared 2-core machine a 20k-tet mesh ran 4.4x
-  /// slower on 2 threads than on 1 and a 1e5-tet mesh 5x slower, a 1e6-tet mesh 2.3x faster
-  /// (docs/solver.md). Results do not depend on it (deterministic variants).
-  index_t min_tets_per_thread = 100000;
+  /// limit. A step has 2 x colours + 3 barriers; docs/solver.md has the measurements this
+  /// default comes from. Results do not depend on it (deterministic variants).
+  index_t min_tets_per_thread = 20000;
 
   real_t time_step() const;
 };
@@ -116,9 +118,9 @@ class GrowthSolver {
   real_t dt() const { return dt_; }
   const std::vector<real_t>& x() const { return x_; }   ///< #N x 3
   const std::vector<real_t>& v() const { return v_; }   ///< #N x 3
-  const std::vector<real_t>& f() const { return f_; }   ///< #N x 3, last evaluation
+  const std::vector<real_t>& f() const { return f_[cur_]; }  ///< #N x 3, last evaluation
   const std::vector<real_t>& nodal_J() const { return jn_; }
-  const std::vector<real_t>& nodal_volume0() const { return vn0_; }  ///< grown reference Vn0
+  const std::vector<real_t>& nodal_volume0() const { return vn0_[cur_]; }  ///< grown reference Vn0
   /// Per-tet growth factor g and cortex indicator gm of the last evaluation, input tet order.
   std::vector<real_t> growth_factor_per_tet() const;
   std::vector<real_t> cortex_indicator_per_tet() const;
@@ -126,8 +128,8 @@ class GrowthSolver {
   const PhaseTimes& phase_times() const { return times_; }
   void reset_phase_times() { times_ = {}; }
   const SolverParams& params() const { return p_; }
-  /// Instruction set of the element kernels in use: "avx512" or "baseline".
-  const char* kernel_isa() const { return avx512_ ? "avx512" : "baseline"; }
+  /// Instruction set of the element kernels in use: "avx512", "avx2" or "baseline".
+  const char* kernel_isa() const { return isa_ == 2 ? "avx512" : isa_ == 1 ? "avx2" : "baseline"; }
   const ElemSchedule& schedule() const { return sched_; }
   const ContactState& contact() const { return contact_; }
   /// Tets in schedule order (#T x 4), for checking the colouring.
@@ -150,18 +152,22 @@ class GrowthSolver {
  private:
   void run_step_region(bool update);
   int threads_for_run() const;
+  void growth_of_tet(size_t k, real_t* g, real_t* gm) const;  // at t_eval_, schedule order
 
   SolverParams p_;
-  bool avx512_ = false;
+  int isa_ = 0;  // 0 baseline, 1 avx2, 2 avx512
   index_t nn_ = 0, nt_ = 0;
-  real_t dt_ = 0, t_ = 0;
+  real_t dt_ = 0, t_ = 0, t_eval_ = 0;  // t_eval_: time of the last evaluation
   std::int64_t steps_ = 0;
   ElemSchedule sched_;
   // per tet (schedule order)
   std::vector<index_t> tets_;
-  std::vector<real_t> a0inv_, v0_, nrm_, ybar_, grbar_, g_, gm_;
-  // per node
-  std::vector<real_t> x_, v_, f_, vn_, vn0_, jn_, gr_;
+  std::vector<real_t> pack_;
+  // per node; f_, vn_, vn0_ double-buffered: [cur_] holds the last evaluation
+  std::vector<real_t> x_, v_, jn_, gr_;
+  std::vector<real_t> f_[2], vn_[2], vn0_[2];
+  int cur_ = 0;
+  bool next_zeroed_ = false;  // buffer [cur_ ^ 1] is all zero
   // per block counters, per thread partials, thread buffers (ThreadBuffers variant)
   std::vector<index_t> blk_inv_, blk_deg_;
   std::vector<real_t> thr_vmax_, thr_jmin_;

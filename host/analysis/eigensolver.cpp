@@ -136,16 +136,16 @@ EigenResult laplace_beltrami_eigenpairs(const SparseMatrix& K, const SparseMatri
   const char howmny = 'A';
   std::vector<int> select(ncv);
   std::vector<double> d(nev);
-  std::vector<double> z(static_cast<size_t>(n) * nev);
+  // Z = V: dseupd may write the Ritz vectors into the first nev columns of the Lanczos basis
+  // (ARPACK's documented aliasing), which saves #V x nev doubles.
   const double sigma = opt.sigma;
   int info2 = 0;
-  dseupd_(&rvec, &howmny, select.data(), d.data(), z.data(), &ldv, &sigma, &bmat, &n, which, &nev,
+  dseupd_(&rvec, &howmny, select.data(), d.data(), v.data(), &ldv, &sigma, &bmat, &n, which, &nev,
           &tol, resid.data(), &ncv, v.data(), &ldv, iparam, ipntr, workd.data(), workl.data(),
           &lworkl, &info2, 1, 1, 2);
   if (info2 != 0)
     throw NumericalError("ARPACK dseupd failed with info = " + std::to_string(info2));
   chol->clear();
-  v = {};
   workl = {};
   workd = {};
   const int nconv = iparam[4];
@@ -157,7 +157,7 @@ EigenResult laplace_beltrami_eigenpairs(const SparseMatrix& K, const SparseMatri
   std::vector<int> order(nev);
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](int a, int b) { return d[a] < d[b]; });
-  Eigen::Map<const Eigen::MatrixXd> Z(z.data(), n, nev);
+  Eigen::Map<const Eigen::MatrixXd> Z(v.data(), n, nev);
   Eigen::VectorXd lam(nev);
   res.vectors.resize(n, nev);
   Eigen::MatrixXd& U = res.vectors;  // eigenvectors of the copy, rescaled at the end
@@ -169,7 +169,7 @@ EigenResult laplace_beltrami_eigenpairs(const SparseMatrix& K, const SparseMatri
     U.col(k).cwiseAbs().maxCoeff(&imax);
     if (U(imax, k) < 0) U.col(k) = -U.col(k);
   }
-  z = {};
+  v = {};
 
   // Post-checks on the copy, one column at a time (no #V x k temporaries).
   double rmax = 0;

@@ -45,6 +45,13 @@ class NumericalError : public Error {
   explicit NumericalError(std::string msg) : Error(std::move(msg), 1) {}
 };
 
+/// A run stopped by SIGINT/SIGTERM after writing its checkpoint; exit code 128 + signal
+/// (130 for Ctrl-C, 143 for SIGTERM), as shells report a signal death.
+class Interrupted : public Error {
+ public:
+  Interrupted(std::string msg, int sig) : Error(std::move(msg), 128 + sig) {}
+};
+
 /// "file:line: " prefix (line <= 0 omits it) for DataError messages.
 std::string where(const std::string& file, long line = 0);
 

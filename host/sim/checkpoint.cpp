@@ -10,6 +10,11 @@ namespace cf {
 
 void write_checkpoint(const std::filesystem::path& path, const Simulation& sim) {
   auto f = h5::File::create(path);
+  write_checkpoint_group(f, sim);
+  f.commit();
+}
+
+void write_checkpoint_group(h5::File& f, const Simulation& sim) {
   const auto& s = sim.solver();
   const hsize_t n = static_cast<hsize_t>(s.num_nodes());
   f.create_group("/checkpoint");
@@ -21,12 +26,15 @@ void write_checkpoint(const std::filesystem::path& path, const Simulation& sim) 
   f.set_attr("/checkpoint", "num_nodes", static_cast<std::int64_t>(s.num_nodes()));
   f.set_attr("/checkpoint", "num_tets", static_cast<std::int64_t>(s.num_tets()));
   f.set_attr("/checkpoint", "config_json", sim_config_to_json(sim.config()));
-  f.commit();
 }
 
 void read_checkpoint(const std::filesystem::path& path, Simulation& sim) {
   auto f = h5::File::open_read(path);
-  const std::string where_ = path.string();
+  read_checkpoint_group(f, sim);
+}
+
+void read_checkpoint_group(const h5::File& f, Simulation& sim) {
+  const std::string where_ = f.path().string();
   if (!f.exists("/checkpoint"))
     throw DataError("not-a-checkpoint", where_ + ": no /checkpoint group; pass a file written by --checkpoint");
   auto& s = sim.solver();

@@ -10,14 +10,20 @@
 // t (double), step (int64), dt (double), num_nodes, num_tets (int64), config_json (string).
 #include <filesystem>
 
+#include "host/output/h5file.hpp"
 #include "host/sim/simulation.hpp"
 
 namespace cf {
 
 void write_checkpoint(const std::filesystem::path& path, const Simulation& sim);
+/// The /checkpoint group alone, into an open file (the run driver adds its snapshots and
+/// perturbation to the same file before committing it).
+void write_checkpoint_group(h5::File& f, const Simulation& sim);
 
 /// Restores x, v, t, step into sim. Throws DataError naming the file when the checkpoint does
 /// not belong to this mesh (node/tet counts) or dt differs (a different config).
 void read_checkpoint(const std::filesystem::path& path, Simulation& sim);
+/// The same from an open file.
+void read_checkpoint_group(const h5::File& f, Simulation& sim);
 
 }  // namespace cf

@@ -137,13 +137,11 @@ void apply_toml_text(const std::string& text, const std::string& source, SimConf
     const std::string section(sk.str());
     const long sline = static_cast<long>(node.source().begin.line);
     const toml::table* tab = node.as_table();
-    if (!tab || !find_entry(section, "") ) {
-      bool known = false;
-      for (const auto& e : table()) known |= e.section == section;
-      if (!known || !tab)
-        throw UsageError(fmt::format("{}:{}: unknown section '{}' (known: {})", source, sline, section,
-                                     known_keys_hint("")));
-    }
+    bool known = false;
+    for (const auto& e : table()) known |= e.section == section;
+    if (!known || !tab)
+      throw UsageError(fmt::format("{}:{}: unknown section '{}' (known: {})", source, sline, section,
+                                   known_keys_hint("")));
     for (const auto& [kk, val] : *tab) {
       const std::string key(kk.str());
       const long line = static_cast<long>(val.source().begin.line);

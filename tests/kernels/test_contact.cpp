@@ -157,3 +157,36 @@ TEST(Contact, RestPairsWithinContactDistanceAreExcluded) {
 
 }  // namespace
 }  // namespace cf
+
+namespace cf {
+namespace {
+
+// A slab moving towards -y through the plane y = y_mid: with the midplane force its surface
+// vertices are pushed back to their starting side; without it the slab passes.
+double min_y_through_midplane(bool midplane) {
+  auto m = test::make_box(3, 3, 3, 0.75, 0.75, 0.75, Vec3(0, 0.05, 0));
+  auto p = test::test_params(0.25);
+  p.contact.enabled = true;
+  p.contact.midplane = midplane;
+  p.contact.y_mid = 0.0;
+  GrowthSolver s(m, p);
+  std::vector<real_t> v(m.x0.size(), 0.0);
+  for (size_t i = 0; i < v.size() / 3; ++i) v[3 * i + 1] = -1.0;
+  s.set_state(m.x0, v, 0, 0);
+  double ymin = 1e9;
+  for (int k = 0; k < 400; ++k) {
+    s.step(1);
+    for (size_t i = 0; i < s.x().size() / 3; ++i) ymin = std::min(ymin, s.x()[3 * i + 1]);
+  }
+  return ymin;
+}
+
+TEST(Contact, MidplaneKeepsSurfaceOnItsStartingSide) {
+  EXPECT_LT(min_y_through_midplane(false), -0.1);
+  const double y = min_y_through_midplane(true);
+  EXPECT_GT(y, -0.2 * 0.25);  // penetration bounded by about hc
+  EXPECT_LT(y, 0.0);          // it did reach the plane
+}
+
+}  // namespace
+}  // namespace cf

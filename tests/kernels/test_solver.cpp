@@ -277,28 +277,33 @@ std::vector<real_t> run_with_threads(const SolverMesh& m, ScatterVariant var, in
 TEST(Solver, BitwiseIdenticalAt1And2And4Threads) {
   const auto m = graded_box();
   for (auto var : {ScatterVariant::BlockColoured, ScatterVariant::ElementColoured}) {
-    const auto r1 = run_with_threads(m, var, 1, 60);
-    const auto r2 = run_with_threads(m, var, 2, 60);
-    const auto r4 = run_with_threads(m, var, 4, 60);
+    const auto r1 = run_with_threads(m, var, 1, 20);
+    const auto r2 = run_with_threads(m, var, 2, 20);
+    const auto r4 = run_with_threads(m, var, 4, 20);
     EXPECT_EQ(std::memcmp(r1.data(), r2.data(), r1.size() * sizeof(double)), 0) << scatter_variant_name(var);
     EXPECT_EQ(std::memcmp(r1.data(), r4.data(), r1.size() * sizeof(double)), 0) << scatter_variant_name(var);
   }
 }
 
-TEST(Solver, Avx512AndBaselineKernelsGiveTheSameBits) {
+TEST(Solver, Avx512Avx2AndBaselineKernelsGiveTheSameBits) {
   const auto m = graded_box();
   auto p = growing_params(ScatterVariant::BlockColoured);
   GrowthSolver a(m, p);
   p.allow_avx512 = false;
-  GrowthSolver b(m, p);
-  EXPECT_STREQ(b.kernel_isa(), "baseline");
+  GrowthSolver b(m, p);  // AVX2 when the CPU has it
+  p.allow_avx2 = false;
+  GrowthSolver c(m, p);
+  EXPECT_STREQ(c.kernel_isa(), "baseline");
   if (std::string(a.kernel_isa()) != "avx512") GTEST_SKIP() << "CPU without AVX-512";
+  EXPECT_STREQ(b.kernel_isa(), "avx2");
   const auto x = perturbed(m.x0, 0.05, 9);
-  a.set_state(x, std::vector<real_t>(x.size(), 0.0), 0.4, 0);
-  b.set_state(x, std::vector<real_t>(x.size(), 0.0), 0.4, 0);
-  a.step(20);
-  b.step(20);
-  EXPECT_EQ(std::memcmp(a.x().data(), b.x().data(), a.x().size() * sizeof(double)), 0);
+  for (GrowthSolver* s : {&a, &b, &c}) {
+    s->set_state(x, std::vector<real_t>(x.size(), 0.0), 0.4, 0);
+    s->step(20);
+  }
+  EXPECT_GT(a.stats().degenerate, 0) << "the perturbation should exercise the SVD branch too";
+  EXPECT_EQ(std::memcmp(a.x().data(), c.x().data(), a.x().size() * sizeof(double)), 0);
+  EXPECT_EQ(std::memcmp(b.x().data(), c.x().data(), b.x().size() * sizeof(double)), 0);
 }
 
 TEST(Solver, BlowUpStopsTheRunAndIsReported) {

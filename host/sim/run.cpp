@@ -1,0 +1,212 @@
+#include "host/sim/run.hpp"
+
+#include <omp.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <fmt/format.h>
+
+#include "host/analysis/convex_hull.hpp"
+#include "host/core/error.hpp"
+#include "host/core/progress.hpp"
+#include "host/core/signals.hpp"
+#include "host/output/h5file.hpp"
+#include "host/output/schema.hpp"
+#include "host/sim/checkpoint.hpp"
+#include "host/sim/simulation.hpp"
+
+namespace cf {
+namespace fs = std::filesystem;
+
+Eigen::Matrix3d perturbation_matrix(double a, double b) {
+  if (!(std::isfinite(a) && std::isfinite(b) && a > 0 && b > 0))
+    throw UsageError(fmt::format("perturbation a = {}, b = {}: both must be finite and > 0", a, b));
+  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+  M(0, 0) = a;
+  M(1, 1) = b;
+  M(2, 2) = 1.0 / (a * b);
+  return M;
+}
+
+std::vector<long long> resolve_snapshot_steps(const std::vector<long long>& requested, long long steps) {
+  std::vector<long long> s{0, steps};
+  for (long long r : requested) {
+    if (r < 0) throw UsageError(fmt::format("snapshot step {} is negative", r));
+    if (r <= steps) s.push_back(r);
+  }
+  std::sort(s.begin(), s.end());
+  s.erase(std::unique(s.begin(), s.end()), s.end());
+  return s;
+}
+
+fs::path default_checkpoint_path(const fs::path& out) {
+  fs::path p = out;
+  p += ".ckpt.h5";
+  return p;
+}
+
+namespace {
+
+h5::SnapshotRecord make_record(Simulation& sim, bool with_nodes) {
+  h5::SnapshotRecord r;
+  r.step = sim.step_count();
+  r.t = sim.time();
+  r.dt = sim.dt();
+  r.alpha = sim.alpha();
+  r.H = sim.H();
+  r.kinetic_energy = sim.kinetic_energy();
+  r.elastic_energy = sim.elastic_energy();
+  r.inverted = sim.inverted_count();
+  const SurfaceMesh s = sim.current_surface();
+  const auto shape = analysis::global_shape(s);
+  r.area = shape.area;
+  r.volume = shape.volume;
+  r.gi = shape.gyrification_index;
+  r.surface_positions = s.V;
+  if (with_nodes) r.node_positions = sim.node_positions();
+  return r;
+}
+
+void write_perturbation(h5::File& f, double a, double b) {
+  const Eigen::Matrix3d M = perturbation_matrix(a, b), Mi = M.inverse();
+  std::vector<double> m(9), mi(9);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      m[static_cast<size_t>(3 * i + j)] = M(i, j);
+      mi[static_cast<size_t>(3 * i + j)] = Mi(i, j);
+    }
+  f.create_group("/perturbation");
+  f.write("/perturbation/M", m, {3, 3});
+  f.write("/perturbation/M_inv", mi, {3, 3});
+  f.set_attr("/perturbation", "a", a);
+  f.set_attr("/perturbation", "b", b);
+}
+
+void write_checkpoint_file(const fs::path& path, const Simulation& sim, const RunSpec& spec,
+                           const std::vector<h5::SnapshotRecord>& snaps) {
+  auto f = h5::File::create(path);
+  write_checkpoint_group(f, sim);
+  write_perturbation(f, spec.perturb_a, spec.perturb_b);
+  f.set_attr("/checkpoint", "total_steps", static_cast<std::int64_t>(spec.steps));
+  for (const auto& s : snaps) h5::write_snapshot(f, s);
+  f.commit();
+}
+
+}  // namespace
+
+RunSummary run_simulation(const RunSpec& spec) {
+  const auto t0 = std::chrono::steady_clock::now();
+  install_stop_handlers();
+  check_writable(spec.out);
+  const fs::path ckpt = spec.checkpoint.empty() ? default_checkpoint_path(spec.out) : spec.checkpoint;
+  check_writable(ckpt);
+
+  // The member's anatomy: M_ab applied to the normalised reference nodes.
+  TetMesh mesh = spec.mesh;
+  const Eigen::Matrix3d M = perturbation_matrix(spec.perturb_a, spec.perturb_b);
+  for (Eigen::Index i = 0; i < mesh.nodes.rows(); ++i) mesh.nodes.row(i) = (M * mesh.nodes.row(i).transpose()).transpose();
+  TetSurface surf = extract_surface(mesh);
+  Simulation sim(mesh, surf, spec.cfg);
+  const std::vector<long long> snap_steps = resolve_snapshot_steps(spec.snapshot_steps, spec.steps);
+
+  std::vector<h5::SnapshotRecord> snaps;
+  RunSummary summary;
+  if (spec.resume && fs::exists(ckpt)) {
+    auto f = h5::File::open_read(ckpt);
+    const double ca = f.attr_double("/perturbation", "a"), cb = f.attr_double("/perturbation", "b");
+    if (ca != spec.perturb_a || cb != spec.perturb_b)
+      throw DataError("checkpoint-mismatch", fmt::format("{}: checkpoint of perturbation a = {}, b = {}, this run has "
+                                                         "a = {}, b = {}; remove the checkpoint or fix the run",
+                                                         ckpt.string(), ca, cb, spec.perturb_a, spec.perturb_b));
+    read_checkpoint_group(f, sim);
+    for (long long s : h5::list_snapshots(f)) snaps.push_back(h5::read_snapshot(f, s, true));
+    summary.resumed_at = sim.step_count();
+    if (!spec.quiet) spdlog::info("{}: resumed from {} at step {} (t = {:.6g})", spec.label, ckpt.string(), sim.step_count(), sim.time());
+  }
+  if (sim.step_count() > spec.steps)
+    throw DataError("checkpoint-mismatch", fmt::format("{}: checkpoint is at step {}, beyond this run's {} steps",
+                                                       ckpt.string(), sim.step_count(), spec.steps));
+  if (!spec.quiet) {
+    spdlog::info("{}: {} nodes, {} tets, {} surface vertices; a = {:.4g}, dt = {:.4g}, {} steps to t = {:.4g}; "
+                 "perturbation a = {}, b = {}; {} threads, scatter {} ({} colours), kernels {}",
+                 spec.label, mesh.num_nodes(), mesh.num_tets(), surf.surface.num_vertices(), sim.config().solver.a,
+                 sim.dt(), spec.steps, static_cast<double>(spec.steps) * sim.dt(), spec.perturb_a, spec.perturb_b,
+                 omp_get_max_threads(), scatter_variant_name(sim.config().solver.scatter),
+                 sim.solver().schedule().num_colours(), sim.solver().kernel_isa());
+  }
+
+  Progress progress(spec.label, spec.steps, "steps", spec.quiet);
+  auto last_ck = std::chrono::steady_clock::now();
+  const long long start_step = sim.step_count();
+  auto have_snapshot = [&](long long s) {
+    return std::any_of(snaps.begin(), snaps.end(), [&](const h5::SnapshotRecord& r) { return r.step == s; });
+  };
+  constexpr long long kPollSteps = 50;  // signal / progress / wall-clock checkpoint granularity
+  // A snapshot is taken right after the step that reaches it, before any checkpoint of that
+  // step, so a checkpoint always holds every snapshot up to its step and a resumed run never
+  // snapshots a freshly restored state (whose derived per-node quantities, e.g. the grown
+  // nodal volumes behind the kinetic energy, are only refreshed by the next step).
+  auto snapshot_if_due = [&] {
+    const long long now = sim.step_count();
+    if (std::binary_search(snap_steps.begin(), snap_steps.end(), now) && !have_snapshot(now)) {
+      snaps.push_back(make_record(sim, spec.snapshot_nodes));
+      const auto& r = snaps.back();
+      if (!spec.quiet)
+        spdlog::info("{}: snapshot step {} t = {:.5g}: GI {:.4f}, inverted {}, E_el {:.4g}, E_kin {:.3g}", spec.label,
+                     r.step, r.t, r.gi, r.inverted, r.elastic_energy, r.kinetic_energy);
+    }
+  };
+  if (sim.step_count() == 0) snapshot_if_due();
+  for (;;) {
+    const long long now = sim.step_count();
+    if (now >= spec.steps) break;
+    long long target = std::min(spec.steps, now + kPollSteps);
+    auto next_snap = std::upper_bound(snap_steps.begin(), snap_steps.end(), now);
+    if (next_snap != snap_steps.end()) target = std::min(target, *next_snap);
+    if (spec.checkpoint_every > 0) target = std::min(target, (now / spec.checkpoint_every + 1) * spec.checkpoint_every);
+    sim.step(static_cast<int>(target - now));
+    snapshot_if_due();
+    progress.update(sim.step_count(), fmt::format("t={:.4f}", sim.time()));
+
+    const bool by_count = spec.checkpoint_every > 0 && sim.step_count() % spec.checkpoint_every == 0;
+    const bool by_time =
+        spec.checkpoint_seconds > 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - last_ck).count() >= spec.checkpoint_seconds;
+    const int sig = stop_requested();
+    if ((by_count || by_time || sig) && sim.step_count() < spec.steps) {
+      write_checkpoint_file(ckpt, sim, spec, snaps);
+      last_ck = std::chrono::steady_clock::now();
+    }
+    if (sig) {
+      progress.finish("interrupted");
+      throw Interrupted(fmt::format("{}: stopped by signal {} at step {} (t = {:.6g}); checkpoint written to {}; "
+                                    "rerun the same command to resume",
+                                    spec.label, sig, sim.step_count(), sim.time(), ckpt.string()),
+                        sig);
+    }
+  }
+  progress.finish(fmt::format("t={:.4f}", sim.time()));
+
+  std::sort(snaps.begin(), snaps.end(), [](const auto& x, const auto& y) { return x.step < y.step; });
+  auto f = h5::File::create(spec.out);
+  h5::write_provenance(f, spec.command_line, omp_get_max_threads());
+  h5::write_config(f, spec.config_toml, sim_config_to_json(sim.config()));
+  h5::write_mesh_group(f, spec.mesh, spec.norm, &surf);
+  write_perturbation(f, spec.perturb_a, spec.perturb_b);
+  f.set_attr("/", "total_steps", static_cast<std::int64_t>(spec.steps));
+  for (const auto& s : snaps) h5::write_snapshot(f, s);
+  f.commit();
+  std::error_code ec;
+  fs::remove(ckpt, ec);  // the result is whole: the checkpoint is no longer needed
+
+  summary.steps_done = spec.steps - start_step;
+  summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  summary.final_gi = snaps.empty() ? 0 : snaps.back().gi;
+  summary.final_inverted = snaps.empty() ? 0 : snaps.back().inverted;
+  return summary;
+}
+
+}  // namespace cf
