@@ -7,8 +7,8 @@
 //                [--seconds S] [--grid] [--isa avx512|avx2|baseline] [--min-tets-per-thread N]
 //
 // Mesh (default): cf::generate_ellipsoid (gmsh HXT, uniform h) with semi-axes (1, 0.8, 0.7),
-// h chosen so that the tet count is roughly the requested one (HXT interior tets have a mean
-// edge ~1.4 h, measured: the regular-tet estimate with h' = 1.4 h), normalised and
+// h chosen so that the tet count is within ~5 % of the requested one (the regular-tet
+// estimate with edge 1.28 h, measured on HXT meshes of 3e4-2e5 tets), normalised and
 // RCM-reordered like a real input. --grid: a structured grid of cubes (6 tets each, Kuhn split)
 // clipped to the same ellipsoid (cubes whose centre is inside); meshes instantly.
 // Output, one line per run:
@@ -138,8 +138,8 @@ int main(int argc, char** argv) {
       if (use_gmsh) {
         cf::EllipsoidSpec spec;
         spec.a = 1.0; spec.b = 0.8; spec.c = 0.7;
-        // regular-tet volume (1.4 h)^3 / (6 sqrt 2): HXT's interior edges are ~1.4 h long
-        spec.h = std::cbrt(6 * std::sqrt(2.0) * (4.0 / 3.0 * M_PI * 0.56) / target) / 1.4;
+        // regular-tet volume (1.28 h)^3 / (6 sqrt 2): measured so that the tet count is within ~5 %
+        spec.h = std::cbrt(6 * std::sqrt(2.0) * (4.0 / 3.0 * M_PI * 0.56) / target) / 1.28;
         mesh = cf::generate_ellipsoid(spec);
       } else {
         mesh = clipped_grid_ellipsoid(target);
@@ -189,11 +189,15 @@ int main(int argc, char** argv) {
           std::printf(
               "PERFORMANCE tets=%d variant=%s threads=%d used=%d isa=%s colours=%d steps=%d tet_steps_per_s=%.4g "
               "per_thread=%.4g per_cpu_s=%.4g bytes_per_tet=%.1f volumes=%.1f%% nodal=%.1f%% forces=%.1f%% "
-              "contact=%.1f%% update=%.1f%% rebuild=%.1f%% rebuilds=%d inverted=%d\n",
+              "contact=%.1f%% update=%.1f%% rebuild=%.1f%% rebuilds=%d inverted=%d pairs_per_surf_vert=%.2f "
+              "estimate_over_state_bytes=%.3f\n",
               mesh.num_tets(), vname.c_str(), nt, used, s.kernel_isa(), s.schedule().num_colours(), steps, rate, rate / used,
               T * steps / cpu, static_cast<double>(s.state_bytes()) / T, 100 * pt.volumes / tot, 100 * pt.nodal_j / tot,
               100 * pt.forces / tot, 100 * pt.contact / tot, 100 * pt.update / tot, 100 * pt.rebuild / tot,
-              s.contact().num_rebuilds(), s.stats().inverted);
+              s.contact().num_rebuilds(), s.stats().inverted,
+              static_cast<double>(s.contact().num_pairs()) / surf.surface.num_vertices(),
+              static_cast<double>(cf::estimate_solver_bytes(mesh.num_nodes(), mesh.num_tets(), surf.surface.num_vertices())) /
+                  static_cast<double>(s.state_bytes()));
           std::fflush(stdout);
         }
       }

@@ -68,21 +68,25 @@ template <int M>
 inline void forces_for_elem_batch(const ElemArrays& E, const real_t* x, const real_t* vn, const real_t* vn0, index_t e0, index_t nb,
                                   const ElemScalars& s, real_t* f, index_t* inv, index_t* deg) {
   alignas(64) real_t X[12][kElemBatch];
+  alignas(64) real_t Vn[4][kElemBatch], Vn0[4][kElemBatch];
   alignas(64) real_t Ja[kElemBatch], Jk[kElemBatch], flag[kElemBatch];
   alignas(64) real_t out[12][kElemBatch];
   const index_t* tt = E.tets + 4 * static_cast<std::size_t>(e0);
   for (index_t k = 0; k < nb; ++k) {
-    real_t js = 0;
     for (int a = 0; a < 4; ++a) {
       const std::size_t n = static_cast<std::size_t>(tt[4 * k + a]);
       const real_t* xp = x + 3 * n;
       X[3 * a][k] = xp[0];
       X[3 * a + 1][k] = xp[1];
       X[3 * a + 2][k] = xp[2];
-      js += vn[n] / vn0[n];
+      Vn[a][k] = vn[n];
+      Vn0[a][k] = vn0[n];
     }
-    Ja[k] = 0.25 * js;
   }
+  // Ja = mean nodal J = 1/4 (((J0 + J1) + J2) + J3), J_a = vn/vn0 (the divisions vectorised)
+#pragma omp simd
+  for (index_t k = 0; k < nb; ++k)
+    Ja[k] = 0.25 * (((Vn[0][k] / Vn0[0][k] + Vn[1][k] / Vn0[1][k]) + Vn[2][k] / Vn0[2][k]) + Vn[3][k] / Vn0[3][k]);
   const std::size_t o = static_cast<std::size_t>(e0);
   const real_t* P = E.pack + (o / kElemBatch) * kPackTile + o % kElemBatch;
   const real_t* ai0 = P + (kPackA0inv + 0) * kElemBatch;

@@ -537,6 +537,16 @@ StableStepReport GrowthSolver::stable_step() const {
   return r;
 }
 
+size64_t estimate_solver_bytes(index_t nodes, index_t tets, index_t surface_vertices) {
+  const double T = tets, N = nodes, S = surface_vertices;
+  const double tiles = std::ceil(T / kBatch);
+  const double elem = 16 * T + static_cast<double>(kPackTile * sizeof(real_t)) * tiles + 4 * T;
+  const double sched = 4 * (T / 2048 + 1) + 8 * (T / 2048 + 1) + 64;  // block starts, counters, colours
+  const double node = 144 * N;
+  const double contact = S > 0 ? 89 * S + 64 * kEstimatedPairsPerSurfVert * S : 0;
+  return static_cast<size64_t>(elem + sched + node + contact);
+}
+
 size64_t GrowthSolver::state_bytes() const {
   auto v = [](const auto& c) { return static_cast<size64_t>(c.size() * sizeof(c[0])); };
   return v(tets_) + v(pack_) + v(x_) + v(v_) + v(f_[0]) + v(f_[1]) + v(vn_[0]) + v(vn_[1]) + v(vn0_[0]) +

@@ -99,6 +99,17 @@ struct StableStepReport {
   real_t dt_cfl = 0;        ///< min_altitude / sqrt((K + 4/3 max mu) / rho)
 };
 
+/// Memory the solver will hold for a mesh of `nodes` nodes, `tets` tets and
+/// `surface_vertices` surface vertices with the default settings (block-coloured scatter,
+/// contact on), in bytes: element data 16 (ids) + 120 (packed A0^-1, n, V0, ybar, grbar)
+/// + 4 (schedule permutation) per tet, 144 per node (x, v, double-buffered f, Vn, Vn0, J, gr),
+/// 89 per surface vertex plus 64 per proximity pair (contact lists). The pair count is
+/// estimated as kEstimatedPairsPerSurfVert per surface vertex (measured on gmsh ellipsoids and
+/// the shared brain meshes: docs/solver.md); it matches state_bytes() within ~20 %. Thread
+/// buffers (ThreadBuffers variant: 40 bytes per node and thread) are not included.
+inline constexpr double kEstimatedPairsPerSurfVert = 2.0;
+size64_t estimate_solver_bytes(index_t nodes, index_t tets, index_t surface_vertices);
+
 class GrowthSolver {
  public:
   GrowthSolver(const SolverMesh& mesh, const SolverParams& params);

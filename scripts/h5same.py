@@ -24,6 +24,8 @@ def items(f, group):
     out = {}
     if group not in f:
         return out
+    if isinstance(f[group], h5py.Dataset):
+        return {group: f[group]}
 
     def visit(name, obj):
         out[group + "/" + name] = obj

@@ -47,28 +47,34 @@ def heatmaps(f, outdir):
     b = f["grid/b"][()]
     steps = f["steps"][()]
     times = f["t"][()] if "t" in f else np.full(len(steps), np.nan)
+    # Step 0 is left out: mapped back by M_ab^-1 every member equals the reference there.
+    show = [k for k in range(len(steps)) if steps[k] != 0] or list(range(len(steps)))
     written = []
     for tex in sorted(f["corr"].keys()):
         for weighting in sorted(f["corr"][tex].keys()):
             C = f["corr"][tex][weighting][()]  # [n_steps, na, nb]
-            n = C.shape[0]
-            fig, axes = plt.subplots(1, n, figsize=(4.2 * n, 3.8), squeeze=False)
-            for k in range(n):
-                ax = axes[0, k]
-                im = ax.imshow(C[k].T, origin="lower", cmap="viridis", vmin=np.nanmin([0.0, np.nanmin(C)]) if np.isfinite(C).any() else 0, vmax=1.0,
-                               extent=[a[0] - 0.5 * da(a), a[-1] + 0.5 * da(a), b[0] - 0.5 * da(b), b[-1] + 0.5 * da(b)],
-                               aspect="auto")
+            vals = C[show][np.isfinite(C[show])]
+            vmin = max(-1.0, np.floor((vals.min() if vals.size else 0.0) * 10) / 10)
+            vmin = min(vmin, 0.9)
+            n = len(show)
+            fig, axes = plt.subplots(1, n, figsize=(3.9 * n + 1.2, 3.9), squeeze=False, constrained_layout=True)
+            ext = [a[0] - 0.5 * da(a), a[-1] + 0.5 * da(a), b[0] - 0.5 * da(b), b[-1] + 0.5 * da(b)]
+            for col, k in enumerate(show):
+                ax = axes[0, col]
+                im = ax.imshow(C[k].T, origin="lower", cmap="viridis", vmin=vmin, vmax=1.0, extent=ext, aspect="equal")
                 ax.set_title(f"step {steps[k]}  (t = {times[k]:.4f})")
                 ax.set_xlabel("a")
-                ax.set_ylabel("b")
-                for i in range(len(a)):
-                    for j in range(len(b)):
-                        v = C[k, i, j]
-                        if len(a) * len(b) <= 49:
-                            ax.text(a[i], b[j], "n/a" if not np.isfinite(v) else f"{v:.2f}", ha="center", va="center",
-                                    fontsize=7, color="w" if (np.isfinite(v) and v < 0.6) else "k")
-                fig.colorbar(im, ax=ax, fraction=0.046, pad=0.04, label="Pearson r")
-            fig.suptitle(f"Correlation of {tex} curvature with the reference (a = b = 1), {weighting}")
+                if col == 0:
+                    ax.set_ylabel("b")
+                if len(a) * len(b) <= 49:
+                    for i in range(len(a)):
+                        for j in range(len(b)):
+                            v = C[k, i, j]
+                            ax.text(a[i], b[j], "n/a" if not np.isfinite(v) else f"{v:.3f}", ha="center",
+                                    va="center", fontsize=8,
+                                    color="w" if (np.isfinite(v) and v < vmin + 0.6 * (1 - vmin)) else "k")
+            fig.colorbar(im, ax=axes[0, :].tolist(), shrink=0.9, label="Pearson r")
+            fig.suptitle(f"Correlation of the {tex} texture with the reference (a = b = 1), {weighting}")
             path = os.path.join(outdir, f"corr_{tex}_{weighting}.png")
             save(fig, path)
             written.append(path)
@@ -123,7 +129,10 @@ def draw_surface(ax, V, F, values, cmap="coolwarm", lim=None, view=(20, -60)):
     ax.set_ylim(c[1] - r, c[1] + r)
     ax.set_zlim(c[2] - r, c[2] + r)
     ax.view_init(*view)
-    ax.set_box_aspect((1, 1, 1))
+    try:
+        ax.set_box_aspect((1, 1, 1), zoom=1.5)
+    except TypeError:  # matplotlib < 3.6
+        ax.set_box_aspect((1, 1, 1))
     ax.set_axis_off()
 
 
@@ -168,7 +177,7 @@ def eigenfunctions(f, outdir):
         V = g[k]["positions"][()]
         F = g[k]["triangles"][()]
         U = g[k]["eigenvectors"][()]  # [6, nV]: u1..u6
-        chosen = set(int(x) for x in g[k].attrs.get("selected", []))
+        chosen = set(int(x) for x in g[k]["selected"][()]) if "selected" in g[k] else set()
         step = g[k].attrs.get("step", -1)
         for j in range(min(6, U.shape[0])):
             ax = fig.add_subplot(len(rows), 6, r * 6 + j + 1, projection="3d")

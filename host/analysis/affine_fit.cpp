@@ -20,6 +20,9 @@ AffineFit fit_affine(const MatX3r& X, const MatX3r& Y) {
     throw DataError("degenerate-points", "affine fit: the reference points span rank " +
                                              std::to_string(qr.rank()) + " < 3 (coplanar or collinear)");
   AffineFit fit;
+  // Identical point sets (e.g. the reference member compared with itself) fit exactly the
+  // identity; QR would return I + O(1e-16) and make ||M(t) - M(0)|| a rounding pattern.
+  if (X == Y) return fit;
   const Eigen::MatrixXd At = qr.solve(Yc);  // 3 x 3 = A^T
   fit.A = At.transpose();
   fit.b = ybar.transpose() - fit.A * xbar.transpose();

@@ -1,11 +1,91 @@
-// Placeholder registration until the 'study' command lands; it says so and exits 2.
+// `cortexfold study [CONFIG] [--out DIR] [--member K | --merge | --slurm] [--quiet] [--no-figures]`
+// The perturbation study (host/study/study.hpp). With no CONFIG: the embedded default.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <climits>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+#ifdef CORTEXFOLD_HAVE_MPI
+#include <mpi.h>
+#endif
+
 #include "host/cli/commands.hpp"
 #include "host/core/error.hpp"
+#include "host/study/study.hpp"
 
 namespace cf::cli {
-void register_study(CLI::App& app) {
-  auto* sub = app.add_subcommand("study", "(not available in this build yet)");
-  sub->allow_extras();
-  sub->callback([] { throw UsageError("'cortexfold study' is not available in this build yet"); });
+namespace {
+
+struct StudyArgs {
+  std::string config, out;
+  int member = -1;
+  bool merge = false, slurm = false, quiet = false, no_figures = false, print_default = false;
+};
+
+std::string self_path() {
+  char buf[PATH_MAX];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return "cortexfold";
+  buf[n] = 0;
+  return buf;
 }
+
+void run(const StudyArgs& a) {
+  if (a.print_default) {
+    fmt::print("{}", default_study_toml());
+    return;
+  }
+  if ((a.member >= 0) + a.merge + a.slurm > 1) throw UsageError("--member, --merge and --slurm exclude each other");
+  StudyConfig cfg = load_study_config(a.config);
+  if (!a.out.empty()) cfg.out_dir = a.out;
+  StudyOptions o;
+  o.member = a.member;
+  o.merge = a.merge;
+  o.slurm = a.slurm;
+  o.quiet = a.quiet;
+  o.figures = !a.no_figures;
+  o.binary = self_path();
+  o.config_path = a.config.empty() ? "" : std::filesystem::absolute(a.config).string();
+#ifdef CORTEXFOLD_HAVE_MPI
+  // Only under a launcher (mpirun/srun set these): a plain run stays an ordinary process.
+  const bool launched = std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_SIZE") || std::getenv("PMIX_RANK");
+  if (launched && o.member < 0 && !o.slurm && !o.merge) {
+    MPI_Init(nullptr, nullptr);
+    MPI_Comm_rank(MPI_COMM_WORLD, &o.mpi_rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &o.mpi_size);
+    if (o.mpi_rank != 0) o.quiet = true;
+    o.barrier = [] { MPI_Barrier(MPI_COMM_WORLD); };
+    try {
+      run_study(cfg, o);  // every rank its share of members; rank 0 merges after the barrier
+    } catch (const Error& e) {
+      std::fprintf(stderr, "cortexfold: error (MPI rank %d): %s\n", o.mpi_rank, e.what());
+      MPI_Abort(MPI_COMM_WORLD, e.exit_code());  // the other ranks would wait at the barrier
+    }
+    MPI_Finalize();
+    return;
+  }
+#endif
+  run_study(cfg, o);
+}
+
+}  // namespace
+
+void register_study(CLI::App& app) {
+  auto a = std::make_shared<StudyArgs>();
+  auto* sub = app.add_subcommand(
+      "study", "the perturbation study: simulate every (a, b) member, compare with the reference, summary + figures");
+  sub->add_option("config", a->config, "study TOML (default: the embedded default study; see --print-default)");
+  sub->add_option("--out", a->out, "output folder (overrides [study] out)");
+  sub->add_option("--member", a->member, "run only member K's simulation (a Slurm array task)")->check(CLI::NonNegativeNumber);
+  sub->add_flag("--merge", a->merge, "only analyse the completed members and write the summary and figures");
+  sub->add_flag("--slurm", a->slurm, "write a Slurm job array + dependent merge job into <out>/slurm/");
+  sub->add_flag("--quiet", a->quiet, "no progress or log lines");
+  sub->add_flag("--no-figures", a->no_figures, "skip scripts/plot_study.py");
+  sub->add_flag("--print-default", a->print_default, "print the embedded default study config and exit");
+  sub->callback([a] { run(*a); });
+}
+
 }  // namespace cf::cli

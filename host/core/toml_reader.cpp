@@ -135,6 +135,21 @@ void StrictTable::get(const std::string& key, std::vector<long long>& out,
   out = std::move(v);
 }
 
+void StrictTable::get(const std::string& key, std::vector<std::string>& out) {
+  const toml::node* n = t_->get(key);
+  if (!n) return;
+  used_.insert(key);
+  const toml::array* arr = n->as_array();
+  if (!arr) throw UsageError(where(key) + ": expected an array of strings");
+  std::vector<std::string> v;
+  for (const auto& el : *arr) {
+    auto s = el.value_exact<std::string>();
+    if (!s) throw UsageError(where(key) + ": expected an array of strings");
+    v.push_back(*s);
+  }
+  out = std::move(v);
+}
+
 StrictTable StrictTable::sub(const std::string& key) {
   const toml::node* n = t_->get(key);
   std::string dotted = prefix_.empty() ? key : prefix_ + "." + key;

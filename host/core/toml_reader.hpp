@@ -29,6 +29,8 @@ class StrictTable {
   void get(const std::string& key, std::vector<long long>& out,
            const std::function<std::string(long long)>& check = {});
 
+  void get(const std::string& key, std::vector<std::string>& out);
+
   bool has(const std::string& key) const;
   /// A sub-table (absent: an empty table). Marks the key as read.
   StrictTable sub(const std::string& key);

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include "host/sim/sim_config.hpp"
 
 #include <fmt/format.h>
@@ -133,8 +134,14 @@ void apply_toml_text(const std::string& text, const std::string& source, SimConf
   } catch (const toml::parse_error& e) {
     throw UsageError(fmt::format("{}:{}: {}", source, e.source().begin.line, std::string(e.description())));
   }
+  apply_toml_table(root, source, cfg, {});
+}
+
+void apply_toml_table(const toml::table& root, const std::string& source, SimConfig& cfg,
+                      const std::vector<std::string>& skip_sections) {
   for (const auto& [sk, node] : root) {
     const std::string section(sk.str());
+    if (std::find(skip_sections.begin(), skip_sections.end(), section) != skip_sections.end()) continue;
     const long sline = static_cast<long>(node.source().begin.line);
     const toml::table* tab = node.as_table();
     bool known = false;

@@ -17,6 +17,8 @@
 //               block_size [2048], exact_depth [false], runaway_cells_per_step [0.5],
 //               allow_avx512 [true]
 // Tallinen 2016's schedule: growth.alpha1 = 1.85, growth.H0 = 0.084, growth.H1 = -0.042.
+#include <toml++/toml.h>
+
 #include <string>
 #include <vector>
 
@@ -29,6 +31,10 @@ namespace cf {
 std::string apply_toml_config(const std::string& path, SimConfig& cfg);
 /// Applies TOML text (source names it in messages).
 void apply_toml_text(const std::string& text, const std::string& source, SimConfig& cfg);
+/// Applies an already parsed table; top-level sections named in `skip_sections` are left to
+/// the caller (the study config holds [study], [mesh], ... beside the model's sections).
+void apply_toml_table(const toml::table& root, const std::string& source, SimConfig& cfg,
+                      const std::vector<std::string>& skip_sections);
 /// Applies one "section.key=value" assignment (throws UsageError naming the key).
 void apply_config_assignment(const std::string& assignment, SimConfig& cfg);
 /// The resolved configuration, every key, as TOML and as JSON text.
