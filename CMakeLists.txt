@@ -4,7 +4,7 @@ project(cortexfold VERSION 0.1.0 LANGUAGES C CXX)
 # ---------------------------------------------------------------- options
 option(CORTEXFOLD_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CORTEXFOLD_BUILD_BENCH "Build bench/ (Google Benchmark); also registered as ctest smoke tests" ON)
-option(CORTEXFOLD_WITH_MPI "Build the MPI study driver (OpenMPI from Debian)" OFF)
+option(CORTEXFOLD_WITH_MPI "Build the MPI study driver (OpenMPI from Debian; off when MPI is not found)" ON)
 option(CORTEXFOLD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(CORTEXFOLD_WERROR "Treat warnings in project code as errors" ON)
 set(CORTEXFOLD_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
@@ -46,7 +46,11 @@ add_library(cortexfold_cholmod INTERFACE)
 target_include_directories(cortexfold_cholmod SYSTEM INTERFACE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(cortexfold_cholmod INTERFACE ${CHOLMOD_LIBRARY} ${SUITESPARSE_CONFIG_LIBRARY})
 if(CORTEXFOLD_WITH_MPI)
-  find_package(MPI REQUIRED COMPONENTS CXX)
+  find_package(MPI COMPONENTS CXX)
+  if(NOT MPI_CXX_FOUND)
+    message(STATUS "MPI not found: `mpirun ... cortexfold study` is not available (Slurm arrays still are)")
+    set(CORTEXFOLD_WITH_MPI OFF)
+  endif()
 endif()
 
 find_package(Git QUIET)
@@ -83,7 +87,7 @@ cortexfold_add_library(cortexfold_gen host/gen PUBLIC cortexfold_mesh PRIVATE co
 cortexfold_add_library(cortexfold_output host/output
   PUBLIC cortexfold_mesh HDF5::HDF5 tomlplusplus::tomlplusplus)
 cortexfold_add_library(cortexfold_analysis host/analysis
-  PUBLIC cortexfold_mesh cortexfold_io PRIVATE cortexfold_cholmod PkgConfig::ARPACK)
+  PUBLIC cortexfold_mesh cortexfold_io cortexfold_output PRIVATE cortexfold_cholmod PkgConfig::ARPACK)
 cortexfold_add_library(cortexfold_sim host/sim
   PUBLIC cortexfold_mesh cortexfold_io cortexfold_output cortexfold_kernels cortexfold_analysis)
 cortexfold_add_library(cortexfold_study host/study

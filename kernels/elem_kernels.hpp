@@ -21,25 +21,17 @@ inline constexpr index_t kElemBatch = 32;
 /// `omp atomic`.
 enum ElemScatterMode : int { kScatterDirect = 0, kScatterAtomic = 1 };
 
-/// Packed read-only per-tet data (AoSoA): tets are grouped in tiles of kElemBatch consecutive
-/// tets (schedule order); a tile holds kPackComps component rows of kElemBatch doubles, so one
-/// batch reads ONE contiguous stream of kPackComps * kElemBatch doubles:
-///   pack[(e / B) * kPackComps * B + c * B + e % B],  B = kElemBatch, component c:
-///   0..8   (A0^-1)_{rc} at c = 3 r + c', A0 = [X1-X0, X2-X0, X3-X0]
-///   9..11  growth normal n_e (unit)
-///   12     rest volume V0 = det(A0)/6
-///   13     ybar (mean depth of the 4 nodes)
-///   14     grbar (mean core mask of the 4 nodes)
-/// The last tile is padded (padding: A0^-1 = I, n = e_z, V0 = 0, never read by a kernel).
-inline constexpr int kPackComps = 15;
-inline constexpr int kPackA0inv = 0, kPackN = 9, kPackV0 = 12, kPackYbar = 13, kPackGrbar = 14;
-inline constexpr std::size_t kPackTile = static_cast<std::size_t>(kPackComps) * kElemBatch;
-
-/// Element arrays (schedule order). A batch [e0, e0+nb) must lie inside one tile.
+/// Element arrays (schedule order; layouts as in solver.hpp).
 struct ElemArrays {
-  const index_t* tets;  ///< T x 4
-  const real_t* pack;   ///< ceil(T / kElemBatch) tiles of kPackTile doubles (layout above)
-  std::size_t T;        ///< number of tets
+  const index_t* tets;   ///< T x 4
+  const real_t* a0inv;   ///< 9 x T component-major
+  const real_t* v0;      ///< T
+  const real_t* nrm;     ///< 3 x T component-major
+  const real_t* ybar;    ///< T
+  const real_t* grbar;   ///< T
+  real_t* g;             ///< T, written by the volume kernel
+  real_t* gm;            ///< T, written by the volume kernel
+  std::size_t T;         ///< number of tets (component stride)
 };
 
 /// Scalars of one evaluation.

@@ -1,19 +1,10 @@
 // Bodies of the batch element kernels (see elem_kernels.hpp). Included inside a namespace by
 // solver.cpp, once per instruction-set build; no include guard on purpose.
 
-/// Growth of one tet (model.md §3): gm = grbar / (1 + exp(sharpness (ybar/H - 1))),
-/// g = 1 + alpha gm. g is not stored per step: the volume and force kernels both evaluate this
-/// expression (same build, same bits), which costs one exp_vec per tet and saves a 16-byte
-/// per-tet write + read per step.
-inline void growth_for_elem(real_t ybar, real_t grbar, const ElemScalars& s, real_t& g, real_t& gm) {
-  gm = grbar / (1.0 + exp_vec(s.sharpness * (ybar * s.Hinv - 1.0)));
-  g = 1.0 + gm * s.alpha;
-}
-
 /// Element volumes and growth, scattered to nodes:
 ///   vn[i]  += v_e / 4       (v_e = det A / 6, current volume)
 ///   vn0[i] += V0g_e / 4     (V0g = det G V0, det G = g^2 or g^3 when isotropic)
-/// x: #N x 3. The batch [e0, e0+nb) lies inside one pack tile.
+/// and g_e, gm_e written to E.g, E.gm.  x: #N x 3.
 template <int M>
 inline void volumes_for_elem_batch(const ElemArrays& E, const real_t* x, index_t e0, index_t nb,
                                    const ElemScalars& s, real_t* vn, real_t* vn0) {
@@ -28,19 +19,22 @@ inline void volumes_for_elem_batch(const ElemArrays& E, const real_t* x, index_t
       X[3 * a + 2][k] = xp[2];
     }
   const std::size_t o = static_cast<std::size_t>(e0);
-  const real_t* P = E.pack + (o / kElemBatch) * kPackTile + o % kElemBatch;
-  const real_t* v0 = P + kPackV0 * kElemBatch;
-  const real_t* yb = P + kPackYbar * kElemBatch;
-  const real_t* gb = P + kPackGrbar * kElemBatch;
-  const real_t iso = s.iso;
+  const real_t* v0 = E.v0 + o;
+  const real_t* yb = E.ybar + o;
+  const real_t* gb = E.grbar + o;
+  real_t* gg = E.g + o;
+  real_t* gmm = E.gm + o;
+  const real_t sharp = s.sharpness, Hinv = s.Hinv, alpha = s.alpha, iso = s.iso;
 #pragma omp simd
   for (index_t k = 0; k < nb; ++k) {
     const real_t a00 = X[3][k] - X[0][k], a10 = X[4][k] - X[1][k], a20 = X[5][k] - X[2][k];
     const real_t a01 = X[6][k] - X[0][k], a11 = X[7][k] - X[1][k], a21 = X[8][k] - X[2][k];
     const real_t a02 = X[9][k] - X[0][k], a12 = X[10][k] - X[1][k], a22 = X[11][k] - X[2][k];
     const real_t det = a00 * (a11 * a22 - a12 * a21) - a01 * (a10 * a22 - a12 * a20) + a02 * (a10 * a21 - a11 * a20);
-    real_t g, gm;
-    growth_for_elem(yb[k], gb[k], s, g, gm);
+    const real_t gm = gb[k] / (1.0 + exp_vec(sharp * (yb[k] * Hinv - 1.0)));
+    const real_t g = 1.0 + gm * alpha;
+    gg[k] = g;
+    gmm[k] = gm;
     const real_t gn = 1.0 + iso * (g - 1.0);  // growth factor along n
     ov[k] = 0.25 * (det / 6.0);
     ov0[k] = 0.25 * (g * g * gn) * v0[k];
@@ -61,50 +55,43 @@ inline void volumes_for_elem_batch(const ElemArrays& E, const real_t* x, index_t
 }
 
 /// Element forces, scattered to nodes: f[i] += force on node i (f = -dE/dx), #N x 3.
-/// vn, vn0: nodal volumes (#N, complete); Ja_e = mean over the 4 nodes of vn/vn0 (the nodal J
-/// is not stored in between: it is formed here, where it is needed). *inv += tets with det F <= 0, *deg += tets
+/// jn: nodal J (#N); Ja_e = mean over the 4 nodes. *inv += tets with det F <= 0, *deg += tets
 /// in the SVD branch.
 template <int M>
-inline void forces_for_elem_batch(const ElemArrays& E, const real_t* x, const real_t* vn, const real_t* vn0, index_t e0, index_t nb,
+inline void forces_for_elem_batch(const ElemArrays& E, const real_t* x, const real_t* jn, index_t e0, index_t nb,
                                   const ElemScalars& s, real_t* f, index_t* inv, index_t* deg) {
   alignas(64) real_t X[12][kElemBatch];
-  alignas(64) real_t Vn[4][kElemBatch], Vn0[4][kElemBatch];
   alignas(64) real_t Ja[kElemBatch], Jk[kElemBatch], flag[kElemBatch];
   alignas(64) real_t out[12][kElemBatch];
   const index_t* tt = E.tets + 4 * static_cast<std::size_t>(e0);
   for (index_t k = 0; k < nb; ++k) {
+    real_t js = 0;
     for (int a = 0; a < 4; ++a) {
       const std::size_t n = static_cast<std::size_t>(tt[4 * k + a]);
       const real_t* xp = x + 3 * n;
       X[3 * a][k] = xp[0];
       X[3 * a + 1][k] = xp[1];
       X[3 * a + 2][k] = xp[2];
-      Vn[a][k] = vn[n];
-      Vn0[a][k] = vn0[n];
+      js += jn[n];
     }
+    Ja[k] = 0.25 * js;
   }
-  // Ja = mean nodal J = 1/4 (((J0 + J1) + J2) + J3), J_a = vn/vn0 (the divisions vectorised)
-#pragma omp simd
-  for (index_t k = 0; k < nb; ++k)
-    Ja[k] = 0.25 * (((Vn[0][k] / Vn0[0][k] + Vn[1][k] / Vn0[1][k]) + Vn[2][k] / Vn0[2][k]) + Vn[3][k] / Vn0[3][k]);
-  const std::size_t o = static_cast<std::size_t>(e0);
-  const real_t* P = E.pack + (o / kElemBatch) * kPackTile + o % kElemBatch;
-  const real_t* ai0 = P + (kPackA0inv + 0) * kElemBatch;
-  const real_t* ai1 = P + (kPackA0inv + 1) * kElemBatch;
-  const real_t* ai2 = P + (kPackA0inv + 2) * kElemBatch;
-  const real_t* ai3 = P + (kPackA0inv + 3) * kElemBatch;
-  const real_t* ai4 = P + (kPackA0inv + 4) * kElemBatch;
-  const real_t* ai5 = P + (kPackA0inv + 5) * kElemBatch;
-  const real_t* ai6 = P + (kPackA0inv + 6) * kElemBatch;
-  const real_t* ai7 = P + (kPackA0inv + 7) * kElemBatch;
-  const real_t* ai8 = P + (kPackA0inv + 8) * kElemBatch;
-  const real_t* n0 = P + (kPackN + 0) * kElemBatch;
-  const real_t* n1 = P + (kPackN + 1) * kElemBatch;
-  const real_t* n2 = P + (kPackN + 2) * kElemBatch;
-  const real_t* v0 = P + kPackV0 * kElemBatch;
-  const real_t* yb = P + kPackYbar * kElemBatch;
-  const real_t* gb = P + kPackGrbar * kElemBatch;
-  alignas(64) real_t gk[kElemBatch], gmk[kElemBatch];
+  const std::size_t T = E.T, o = static_cast<std::size_t>(e0);
+  const real_t* ai0 = E.a0inv + o;
+  const real_t* ai1 = E.a0inv + T + o;
+  const real_t* ai2 = E.a0inv + 2 * T + o;
+  const real_t* ai3 = E.a0inv + 3 * T + o;
+  const real_t* ai4 = E.a0inv + 4 * T + o;
+  const real_t* ai5 = E.a0inv + 5 * T + o;
+  const real_t* ai6 = E.a0inv + 6 * T + o;
+  const real_t* ai7 = E.a0inv + 7 * T + o;
+  const real_t* ai8 = E.a0inv + 8 * T + o;
+  const real_t* n0 = E.nrm + o;
+  const real_t* n1 = E.nrm + T + o;
+  const real_t* n2 = E.nrm + 2 * T + o;
+  const real_t* v0 = E.v0 + o;
+  const real_t* gg = E.g + o;
+  const real_t* gmm = E.gm + o;
   const real_t K = s.K, e2 = s.eps * s.eps, mug = s.mu_gray, muw = s.mu_white, iso = s.iso;
 #pragma omp simd
   for (index_t k = 0; k < nb; ++k) {
@@ -112,11 +99,7 @@ inline void forces_for_elem_batch(const ElemArrays& E, const real_t* x, const re
     const real_t A00 = X[3][k] - X[0][k], A10 = X[4][k] - X[1][k], A20 = X[5][k] - X[2][k];
     const real_t A01 = X[6][k] - X[0][k], A11 = X[7][k] - X[1][k], A21 = X[8][k] - X[2][k];
     const real_t A02 = X[9][k] - X[0][k], A12 = X[10][k] - X[1][k], A22 = X[11][k] - X[2][k];
-    real_t g, gm;
-    growth_for_elem(yb[k], gb[k], s, g, gm);
-    gk[k] = g;
-    gmk[k] = gm;
-    const real_t ig = 1.0 / g, gn = 1.0 + iso * (g - 1.0);
+    const real_t g = gg[k], ig = 1.0 / g, gn = 1.0 + iso * (g - 1.0);
     const real_t sn = 1.0 / gn - ig;  // G^-1 = I/g + sn n n^T
     const real_t nx = n0[k], ny = n1[k], nz = n2[k];
     const real_t i00 = ai0[k], i01 = ai1[k], i02 = ai2[k];
@@ -157,7 +140,7 @@ inline void forces_for_elem_batch(const ElemArrays& E, const real_t* x, const re
     const real_t Js = fr * J + (1.0 - fr);
     const real_t y = inv_cbrt_vec(Js);
     const real_t trB = B00 + B11 + B22 + 3.0 * e2;
-    const real_t mu = muw + (mug - muw) * gm;
+    const real_t mu = muw + (mug - muw) * gmm[k];
     const real_t c1 = mu * y * y;                               // mu J^{-2/3}
     const real_t cc = K * (Ja[k] - 1.0) - c1 * trB / (3.0 * Js);  // coefficient of cof F
     const real_t P00 = c1 * F00 + cc * C00, P01 = c1 * F01 + cc * C01, P02 = c1 * F02 + cc * C02;
@@ -189,14 +172,15 @@ inline void forces_for_elem_batch(const ElemArrays& E, const real_t* x, const re
     if (flag[k] == 0.0) continue;
     ++*deg;
     if (Jk[k] <= 0) ++*inv;
+    const std::size_t e = o + static_cast<std::size_t>(k);
     Mat3 A, Ai;
     for (int r = 0; r < 3; ++r)
       for (int j = 0; j < 3; ++j) A(r, j) = X[3 * (j + 1) + r][k] - X[r][k];
     for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) Ai(r, c) = P[(kPackA0inv + 3 * r + c) * kElemBatch + k];
-    const Vec3 n(n0[k], n1[k], n2[k]);
+      for (int c = 0; c < 3; ++c) Ai(r, c) = E.a0inv[static_cast<std::size_t>(3 * r + c) * T + e];
+    const Vec3 n(E.nrm[e], E.nrm[T + e], E.nrm[2 * T + e]);
     real_t o12[12];
-    inverted_forces_for_elem(A, Ai, n, gk[k], gmk[k], v0[k], Ja[k], s, o12);
+    inverted_forces_for_elem(A, Ai, n, E.g[e], E.gm[e], E.v0[e], Ja[k], s, o12);
     for (int c = 0; c < 12; ++c) out[c][k] = o12[c];
   }
   for (index_t k = 0; k < nb; ++k)

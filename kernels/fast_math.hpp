@@ -5,7 +5,6 @@
 // would block vectorisation of the whole element kernel. Both functions are deterministic
 // (same bits for the same input on every thread and code path) and accurate to a few ulp,
 // which is all the model needs: they enter only smooth constitutive/growth expressions.
-#include <algorithm>
 #include <cstdint>
 #include <cstring>
 
@@ -17,7 +16,7 @@ namespace cf {
 /// Cody-Waite reduction x = n ln2 + r, |r| <= ln2/2, degree-13 Taylor polynomial for e^r,
 /// 2^n built from the exponent bits.
 inline real_t exp_vec(real_t x) {
-  x = std::min(std::max(x, -700.0), 700.0);  // maxsd/minsd: no select, vectorises on SSE2
+  x = x < -700.0 ? -700.0 : (x > 700.0 ? 700.0 : x);
   constexpr real_t kLog2e = 1.4426950408889634074;
   constexpr real_t kLn2Hi = 6.93147180369123816490e-01;
   constexpr real_t kLn2Lo = 1.90821492927058770002e-10;
@@ -57,13 +56,11 @@ inline real_t inv_cbrt_vec(real_t x) {
   std::uint64_t bits;
   std::memcpy(&bits, &x, sizeof bits);
   // bits(x^-1/3) ~ 4/3 * bits(1.0) - bits(x)/3; the constant is 4/3 * 0x3FF0000000000000.
-  // bits/3 as bits * (1/4 + 1/16 + ... + 1/4^8) with shifts and adds (relative error 4^-8 of
-  // bits, ~1 % of one binade: the guess stays within 10 %). Integer shifts/adds vectorise on
-  // every x86-64 level; an int64 <-> double conversion would need AVX-512DQ (the SSE2 and AVX2
-  // builds then fall back to scalar code for the whole loop).
-  const std::uint64_t third = (bits >> 2) + (bits >> 4) + (bits >> 6) + (bits >> 8) + (bits >> 10) + (bits >> 12) +
-                              (bits >> 14) + (bits >> 16);
-  bits = 0x553EF0FF289DD796ULL - third;
+  // (the division by 3 goes through double so that AVX-512DQ can vectorise it; any guess
+  // within 10% converges)
+  // (signed conversions: bits of a positive double are < 2^63)
+  bits = 0x553EF0FF289DD796ULL -
+         static_cast<std::uint64_t>(static_cast<std::int64_t>(static_cast<real_t>(static_cast<std::int64_t>(bits)) * (1.0 / 3.0)));
   real_t y;
   std::memcpy(&y, &bits, sizeof y);
   constexpr real_t kThird = 1.0 / 3.0;

@@ -48,13 +48,13 @@ GrowthSolver::GrowthSolver(const SolverMesh& m, const SolverParams& params) : p_
   }
 
   tets_.resize(4 * T);
-  const size_t ntiles = (T + kBatch - 1) / kBatch;
-  pack_.assign(ntiles * kPackTile, 0.0);
-  auto pk = [&](size_t k, int c) -> real_t& { return pack_[(k / kBatch) * kPackTile + static_cast<size_t>(c) * kBatch + k % kBatch]; };
-  for (size_t k = T; k < ntiles * kBatch; ++k) {  // padding lanes: identity A0^-1, n = e_z
-    pk(k, kPackA0inv + 0) = pk(k, kPackA0inv + 4) = pk(k, kPackA0inv + 8) = 1.0;
-    pk(k, kPackN + 2) = 1.0;
-  }
+  a0inv_.resize(9 * T);
+  v0_.resize(T);
+  nrm_.resize(3 * T);
+  ybar_.resize(T);
+  grbar_.resize(T);
+  g_.assign(T, 1.0);
+  gm_.assign(T, 0.0);
   for (size_t k = 0; k < T; ++k) {
     const size_t e = static_cast<size_t>(sched_.perm[k]);
     Vec3 X[4], nsum = Vec3::Zero(), nfirst = Vec3::Zero();
@@ -80,14 +80,14 @@ GrowthSolver::GrowthSolver(const SolverMesh& m, const SolverParams& params) : p_
                                   " has non-positive volume; validate and reorient the mesh first");
     const Mat3 Ai = A0.inverse();
     for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) pk(k, kPackA0inv + 3 * r + c) = Ai(r, c);
-    pk(k, kPackV0) = det / 6.0;
+      for (int c = 0; c < 3; ++c) a0inv_[static_cast<size_t>(3 * r + c) * T + k] = Ai(r, c);
+    v0_[k] = det / 6.0;
     Vec3 n = nsum.norm() > 1e-12 ? nsum.normalized() : nfirst;
     if (n.squaredNorm() == 0) n = Vec3(0, 0, 1);  // all four normals zero: no surface info (documented)
     n.normalize();
-    for (int c = 0; c < 3; ++c) pk(k, kPackN + c) = n(c);
-    pk(k, kPackYbar) = ysum / 4;
-    pk(k, kPackGrbar) = gsum / 4;
+    for (int c = 0; c < 3; ++c) nrm_[static_cast<size_t>(c) * T + k] = n(c);
+    ybar_[k] = ysum / 4;
+    grbar_[k] = gsum / 4;
   }
 
   x_ = m.x0;
@@ -170,24 +170,24 @@ void volumes_batch_m(int isa, const ElemArrays& E, const real_t* x, index_t e0, 
   else kbase::volumes_for_elem_batch<M>(E, x, e0, nb, s, vn, vn0);
 }
 template <int M>
-void forces_batch_m(int isa, const ElemArrays& E, const real_t* x, const real_t* vn, const real_t* vn0, index_t e0,
-                    index_t nb, const ElemScalars& s, real_t* f, index_t* inv, index_t* deg) {
-  if (isa == 2) kavx512::forces_for_elem_batch<M>(E, x, vn, vn0, e0, nb, s, f, inv, deg);
-  else if (isa == 1) kavx2::forces_for_elem_batch<M>(E, x, vn, vn0, e0, nb, s, f, inv, deg);
-  else kbase::forces_for_elem_batch<M>(E, x, vn, vn0, e0, nb, s, f, inv, deg);
+void forces_batch_m(int isa, const ElemArrays& E, const real_t* x, const real_t* jn, index_t e0, index_t nb,
+                    const ElemScalars& s, real_t* f, index_t* inv, index_t* deg) {
+  if (isa == 2) kavx512::forces_for_elem_batch<M>(E, x, jn, e0, nb, s, f, inv, deg);
+  else if (isa == 1) kavx2::forces_for_elem_batch<M>(E, x, jn, e0, nb, s, f, inv, deg);
+  else kbase::forces_for_elem_batch<M>(E, x, jn, e0, nb, s, f, inv, deg);
 }
 void volumes_batch(int isa, int mode, const ElemArrays& E, const real_t* x, index_t e0, index_t nb,
                    const ElemScalars& s, real_t* vn, real_t* vn0) {
   if (mode == kScatterAtomic) volumes_batch_m<kScatterAtomic>(isa, E, x, e0, nb, s, vn, vn0);
   else volumes_batch_m<kScatterDirect>(isa, E, x, e0, nb, s, vn, vn0);
 }
-void forces_batch(int isa, int mode, const ElemArrays& E, const real_t* x, const real_t* vn, const real_t* vn0,
-                  index_t e0, index_t nb, const ElemScalars& s, real_t* f, index_t* inv, index_t* deg) {
-  if (mode == kScatterAtomic) forces_batch_m<kScatterAtomic>(isa, E, x, vn, vn0, e0, nb, s, f, inv, deg);
-  else forces_batch_m<kScatterDirect>(isa, E, x, vn, vn0, e0, nb, s, f, inv, deg);
+void forces_batch(int isa, int mode, const ElemArrays& E, const real_t* x, const real_t* jn, index_t e0, index_t nb,
+                  const ElemScalars& s, real_t* f, index_t* inv, index_t* deg) {
+  if (mode == kScatterAtomic) forces_batch_m<kScatterAtomic>(isa, E, x, jn, e0, nb, s, f, inv, deg);
+  else forces_batch_m<kScatterDirect>(isa, E, x, jn, e0, nb, s, f, inv, deg);
 }
-/// Next batch end from e: at most kBatch tets, never crossing a pack tile or `end`.
-inline index_t batch_len(index_t e, index_t end) { return std::min<index_t>(kBatch - e % kBatch, end - e); }
+/// Length of the batch starting at e: at most kBatch tets, never past `end`.
+inline index_t batch_len(index_t e, index_t end) { return std::min<index_t>(kBatch, end - e); }
 }  // namespace
 
 // ------------------------------------------------------------------ the step
@@ -215,11 +215,11 @@ void GrowthSolver::run_step_region(bool update) {
   std::fill(blk_inv_.begin(), blk_inv_.end(), 0);
   std::fill(blk_deg_.begin(), blk_deg_.end(), 0);
 
-  t_eval_ = t_;
   const ElemScalars sc{p_.growth.alpha(t_), 1.0 / p_.growth.H(t_), p_.growth.sharpness,
                        p_.growth_mode == GrowthMode::Isotropic ? 1.0 : 0.0, p_.law.K, p_.law.eps, p_.mu_gray,
                        p_.mu_white};
-  const ElemArrays EA{tets_.data(), pack_.data(), static_cast<size_t>(nt_)};
+  const ElemArrays EA{tets_.data(), a0inv_.data(), v0_.data(), nrm_.data(), ybar_.data(), grbar_.data(),
+                      g_.data(), gm_.data(), static_cast<size_t>(nt_)};
   const real_t* xp = x_.data();
   const int isa = isa_;
   const real_t dt = dt_, rho = p_.rho, gamma = p_.gamma;
@@ -296,6 +296,19 @@ void GrowthSolver::run_step_region(bool update) {
       }
     }
     lap(0);
+    // ---- nodal J (the element forces read it at all 4 nodes)
+    {
+      real_t jmin = std::numeric_limits<real_t>::infinity();
+#pragma omp for schedule(static)
+      for (index_t i = 0; i < nn_; ++i) {
+        const size_t I = static_cast<size_t>(i);
+        const real_t j = vnw[I] / vn0w[I];
+        jn_[I] = j;
+        jmin = std::min(jmin, j);
+      }
+      thr_jmin_[static_cast<size_t>(tid)] = jmin;
+    }
+    lap(1);
     // ---- phase 2: contact pair forces (reads x and the complete vn0 only; writes per-pair
     // slots, so no barrier is needed before the element forces)
     if (do_contact) contact_.compute_pair_forces_for_surf_verts(xp, vn0w, gr_.data(), rho, p_.law.K, dt, true);
@@ -310,7 +323,7 @@ void GrowthSolver::run_step_region(bool update) {
         index_t* deg = &blk_deg_[static_cast<size_t>(b)];
         for (index_t e = S.block_begin[static_cast<size_t>(b)]; e < end;) {
           const index_t nb = batch_len(e, end);
-          forces_batch(isa, mode, EA, xp, vnw, vn0w, e, nb, sc, my_f, inv, deg);
+          forces_batch(isa, mode, EA, xp, jn_.data(), e, nb, sc, my_f, inv, deg);
           e += nb;
         }
       }
@@ -330,16 +343,13 @@ void GrowthSolver::run_step_region(bool update) {
     lap(3);
     // ---- phase 5: nodal J; semi-implicit Euler; zero the other buffer for the next step
     {
-      real_t vmax2 = 0, jmin = std::numeric_limits<real_t>::infinity();
+      real_t vmax2 = 0;
       index_t bad = 0;
       if (update) {
 #pragma omp for schedule(static) nowait
         for (index_t i = 0; i < nn_; ++i) {
           const size_t I = static_cast<size_t>(i);
           const real_t vol0 = vn0w[I];
-          const real_t j = vnw[I] / vol0;
-          jn_[I] = j;
-          jmin = std::min(jmin, j);
           const real_t inv_m = dt / (rho * vol0);
           real_t sp2 = 0;
           bool ok = true;
@@ -357,16 +367,7 @@ void GrowthSolver::run_step_region(bool update) {
           vn0z[I] = 0;
           fz[3 * I] = fz[3 * I + 1] = fz[3 * I + 2] = 0;
         }
-      } else {
-#pragma omp for schedule(static) nowait
-        for (index_t i = 0; i < nn_; ++i) {
-          const size_t I = static_cast<size_t>(i);
-          const real_t j = vnw[I] / vn0w[I];
-          jn_[I] = j;
-          jmin = std::min(jmin, j);
-        }
       }
-      thr_jmin_[static_cast<size_t>(tid)] = jmin;
       thr_vmax_[static_cast<size_t>(tid)] = vmax2;
       thr_bad_[static_cast<size_t>(tid)] = bad;
     }
@@ -431,29 +432,15 @@ void GrowthSolver::set_state(const std::vector<real_t>& x, const std::vector<rea
   compute_forces();
 }
 
-void GrowthSolver::growth_of_tet(size_t k, real_t* g, real_t* gm) const {
-  const ElemScalars sc{p_.growth.alpha(t_eval_), 1.0 / p_.growth.H(t_eval_), p_.growth.sharpness, 0, 0, 0, 0, 0};
-  const real_t* P = pack_.data() + (k / kBatch) * kPackTile + k % kBatch;
-  kbase::growth_for_elem(P[kPackYbar * kBatch], P[kPackGrbar * kBatch], sc, *g, *gm);
-}
-
 std::vector<real_t> GrowthSolver::growth_factor_per_tet() const {
   std::vector<real_t> out(static_cast<size_t>(nt_));
-  for (size_t k = 0; k < out.size(); ++k) {
-    real_t g, gm;
-    growth_of_tet(k, &g, &gm);
-    out[static_cast<size_t>(sched_.perm[k])] = g;
-  }
+  for (size_t k = 0; k < out.size(); ++k) out[static_cast<size_t>(sched_.perm[k])] = g_[k];
   return out;
 }
 
 std::vector<real_t> GrowthSolver::cortex_indicator_per_tet() const {
   std::vector<real_t> out(static_cast<size_t>(nt_));
-  for (size_t k = 0; k < out.size(); ++k) {
-    real_t g, gm;
-    growth_of_tet(k, &g, &gm);
-    out[static_cast<size_t>(sched_.perm[k])] = gm;
-  }
+  for (size_t k = 0; k < out.size(); ++k) out[static_cast<size_t>(sched_.perm[k])] = gm_[k];
   return out;
 }
 
@@ -462,6 +449,7 @@ std::vector<real_t> GrowthSolver::cortex_indicator_per_tet() const {
 real_t GrowthSolver::elastic_energy() {
   compute_forces();  // g, gm, vn0, jn at the current x and t
   const NeoHookean dev{0.0, p_.law.eps};
+  const size_t T = static_cast<size_t>(nt_);
   const bool iso = p_.growth_mode == GrowthMode::Isotropic;
   std::vector<real_t> blk(static_cast<size_t>(sched_.num_blocks()), 0.0);
 #pragma omp parallel for schedule(static) num_threads(threads_for_run())
@@ -476,16 +464,13 @@ real_t GrowthSolver::elastic_energy() {
       }
       Mat3 A, Ai;
       for (int j = 0; j < 3; ++j) A.col(j) = X[j + 1] - X[0];
-      const real_t* P = pack_.data() + (e / kBatch) * kPackTile + e % kBatch;
       for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) Ai(r, c) = P[(kPackA0inv + 3 * r + c) * kBatch];
-      const Vec3 n(P[kPackN * kBatch], P[(kPackN + 1) * kBatch], P[(kPackN + 2) * kBatch]);
-      real_t g, gm;
-      growth_of_tet(e, &g, &gm);
-      const real_t gn = iso ? g : 1.0;
+        for (int c = 0; c < 3; ++c) Ai(r, c) = a0inv_[static_cast<size_t>(3 * r + c) * T + e];
+      const Vec3 n(nrm_[e], nrm_[T + e], nrm_[2 * T + e]);
+      const real_t g = g_[e], gn = iso ? g : 1.0;
       const Mat3 Ginv = (1.0 / g) * Mat3::Identity() + (1.0 / gn - 1.0 / g) * n * n.transpose();
-      const real_t mu = p_.mu_white + (p_.mu_gray - p_.mu_white) * gm;
-      sum += g * g * gn * P[kPackV0 * kBatch] * dev.energy(A * Ai * Ginv, mu);
+      const real_t mu = p_.mu_white + (p_.mu_gray - p_.mu_white) * gm_[e];
+      sum += g * g * gn * v0_[e] * dev.energy(A * Ai * Ginv, mu);
     }
     blk[static_cast<size_t>(b)] = sum;
   }
@@ -539,8 +524,7 @@ StableStepReport GrowthSolver::stable_step() const {
 
 size64_t estimate_solver_bytes(index_t nodes, index_t tets, index_t surface_vertices) {
   const double T = tets, N = nodes, S = surface_vertices;
-  const double tiles = std::ceil(T / kBatch);
-  const double elem = 16 * T + static_cast<double>(kPackTile * sizeof(real_t)) * tiles + 4 * T;
+  const double elem = (16 + 72 + 8 + 24 + 16 + 16 + 4) * T;  // ids, A0^-1, V0, n, ybar/grbar, g/gm, perm
   const double sched = 4 * (T / 2048 + 1) + 8 * (T / 2048 + 1) + 64;  // block starts, counters, colours
   const double node = 144 * N;
   const double contact = S > 0 ? 89 * S + 64 * kEstimatedPairsPerSurfVert * S : 0;
@@ -549,7 +533,7 @@ size64_t estimate_solver_bytes(index_t nodes, index_t tets, index_t surface_vert
 
 size64_t GrowthSolver::state_bytes() const {
   auto v = [](const auto& c) { return static_cast<size64_t>(c.size() * sizeof(c[0])); };
-  return v(tets_) + v(pack_) + v(x_) + v(v_) + v(f_[0]) + v(f_[1]) + v(vn_[0]) + v(vn_[1]) + v(vn0_[0]) +
+  return v(tets_) + v(a0inv_) + v(v0_) + v(nrm_) + v(ybar_) + v(grbar_) + v(g_) + v(gm_) + v(x_) + v(v_) + v(f_[0]) + v(f_[1]) + v(vn_[0]) + v(vn_[1]) + v(vn0_[0]) +
          v(vn0_[1]) + v(jn_) + v(gr_) + v(blk_inv_) + v(blk_deg_) + v(tbuf_) + v(sched_.perm) +
          v(sched_.block_begin) + v(sched_.colour_begin) + v(sched_.colour_blocks) + contact_.bytes();
 }

@@ -5,22 +5,24 @@
 // identical to the input order except for ElementColoured):
 //   per tet (schedule order), precomputed once:
 //     tets_   T x 4   node ids, row-major
-//     pack_   tiles of kElemBatch tets x 15 components (AoSoA, elem_kernels.hpp): A0^{-1}
-//             (A0 = [X1-X0, X2-X0, X3-X0]), growth normal n_e (unit), rest volume det(A0)/6 > 0,
-//             ybar / grbar (mean depth / core mask of the 4 nodes); one stream per batch
-//   per tet, per step: nothing is stored (g, gm are recomputed where needed)
+//     a0inv_  9 x T   A0^{-1} component-major: a0inv_[(3 r + c) T + e] = (A0^{-1})_{rc},
+//                     A0 = [X1-X0, X2-X0, X3-X0]
+//     v0_     T       rest volume det(A0)/6 > 0
+//     nrm_    3 x T   growth normal n_e (unit), component-major
+//     ybar_, grbar_ T mean depth / mean core mask of the 4 nodes
+//   per tet, per step: g_ (tangential growth factor), gm_ (cortex indicator)
 //   per node: x_, v_ N x 3 row-major; f_, vn_, vn0_ (force, current / grown reference nodal
 //             volume) in two buffers (the step zeroes the next step's buffer in its node update,
 //             which saves a barrier); jn_ = vn_/vn0_; gr_ (core mask)
 // Sign conventions: f is the force ON the node (f = -dE/dx); tets positive (det A0 > 0).
 //
 // Per step (one OpenMP parallel region; barriers only between dependent phases):
-//   1. per colour: elements v_e, g_e, gm_e, scatter v_e/4, V0g_e/4 -> vn, vn0;
-//   2. contact pair forces (needs vn0 for masses; no barrier after it);
-//   3. per colour: elements F = A A0^-1 G^-1, Ja = mean vn/vn0 of the 4 nodes, P (both
-//   branches), forces [f1 f2 f3] = -V0g P Ar^-T, f0 = -(f1+f2+f3), scatter; 4. contact sums into
-//   f; 5. nodes: J_i = vn/vn0, semi-implicit Euler v += (f - gamma Vn0 v)/(rho Vn0) dt,
-//   x += v dt, blow-up checks, zero the other buffer.
+//   1. per colour: elements v_e, g_e, gm_e, scatter v_e/4, V0g_e/4 -> vn, vn0; 2. nodes:
+//   J_i = vn/vn0; 3. contact pair forces (needs vn0 for masses; no barrier after it);
+//   4. per colour: elements F = A A0^-1 G^-1, Ja = mean J of the 4 nodes, P (both branches),
+//   forces [f1 f2 f3] = -V0g P Ar^-T, f0 = -(f1+f2+f3), scatter; 5. contact sums into f;
+//   6. nodes: semi-implicit Euler v += (f - gamma Vn0 v)/(rho Vn0) dt, x += v dt, blow-up
+//   checks, zero the other buffer.
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -101,8 +103,9 @@ struct StableStepReport {
 
 /// Memory the solver will hold for a mesh of `nodes` nodes, `tets` tets and
 /// `surface_vertices` surface vertices with the default settings (block-coloured scatter,
-/// contact on), in bytes: element data 16 (ids) + 120 (packed A0^-1, n, V0, ybar, grbar)
-/// + 4 (schedule permutation) per tet, 144 per node (x, v, double-buffered f, Vn, Vn0, J, gr),
+/// contact on), in bytes: element data 16 (ids) + 72 (A0^-1) + 8 (V0) + 24 (n) + 16 (ybar,
+/// grbar) + 16 (g, gm) + 4 (schedule permutation) per tet, 144 per node (x, v,
+/// double-buffered f, Vn, Vn0, J, gr),
 /// 89 per surface vertex plus 64 per proximity pair (contact lists). The pair count is
 /// estimated as kEstimatedPairsPerSurfVert per surface vertex (measured on gmsh ellipsoids and
 /// the shared brain meshes: docs/solver.md); it matches state_bytes() within ~20 %. Thread
@@ -163,17 +166,16 @@ class GrowthSolver {
  private:
   void run_step_region(bool update);
   int threads_for_run() const;
-  void growth_of_tet(size_t k, real_t* g, real_t* gm) const;  // at t_eval_, schedule order
 
   SolverParams p_;
   int isa_ = 0;  // 0 baseline, 1 avx2, 2 avx512
   index_t nn_ = 0, nt_ = 0;
-  real_t dt_ = 0, t_ = 0, t_eval_ = 0;  // t_eval_: time of the last evaluation
+  real_t dt_ = 0, t_ = 0;
   std::int64_t steps_ = 0;
   ElemSchedule sched_;
   // per tet (schedule order)
   std::vector<index_t> tets_;
-  std::vector<real_t> pack_;
+  std::vector<real_t> a0inv_, v0_, nrm_, ybar_, grbar_, g_, gm_;
   // per node; f_, vn_, vn0_ double-buffered: [cur_] holds the last evaluation
   std::vector<real_t> x_, v_, jn_, gr_;
   std::vector<real_t> f_[2], vn_[2], vn0_[2];

@@ -1,8 +1,26 @@
 #!/usr/bin/env bash
-# README command 2: install, build, and run the whole test suite with OMP_NUM_THREADS=2.
-# CI (.ci/run) runs exactly this.
+# README command 2: install, build, and run the whole test suite with OMP_NUM_THREADS=2:
+#   1. release build, every test (fast and slow labels, CLI scripts, benchmark smoke tests);
+#   2. the AddressSanitizer + UndefinedBehaviorSanitizer build, every fast test
+#      (skip with CORTEXFOLD_SKIP_SANITIZERS=1 for a quicker local run).
+# CI (.ci/run) runs exactly this. Each stage prints its wall time.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh
 export OMP_NUM_THREADS=2
+stage() { echo "=== $1 ($(date -u +%H:%M:%S))"; }
+t0=$(date +%s)
+stage "dependencies and release build"
+bash scripts/setup.sh
+stage "release tests"
 ctest --preset release
+t1=$(date +%s)
+echo "release build + tests: $((t1 - t0)) s"
+if [ -z "${CORTEXFOLD_SKIP_SANITIZERS:-}" ]; then
+  stage "ASan + UBSan build"
+  cmake --preset asan
+  cmake --build --preset asan
+  stage "ASan + UBSan tests"
+  ctest --preset asan
+  echo "sanitizer build + tests: $(($(date +%s) - t1)) s"
+fi
+echo "all test stages passed in $(($(date +%s) - t0)) s"

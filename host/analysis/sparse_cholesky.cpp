@@ -1,5 +1,9 @@
 #include "host/analysis/sparse_cholesky.hpp"
 
+#include <dlfcn.h>
+
+#include <mutex>
+
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCholesky>
 
@@ -12,7 +16,23 @@ struct SparseCholesky::Impl {
   Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower> ldlt;
 };
 
-SparseCholesky::SparseCholesky() : impl_(std::make_unique<Impl>()) {}
+namespace {
+// Multithreaded BLAS (OpenBLAS, Debian's default libblas alternative) splits the supernodal
+// updates by thread count, so the factor - and every eigenvalue and correlation after it -
+// would change in the last bits between OMP_NUM_THREADS=1 and 2 (measured: 2e-15 in the
+// study's correlations). Results must not depend on the thread count, so BLAS runs on one
+// thread; the analysis parallelises over its own loops instead. Looked up at run time so any
+// BLAS works (the reference BLAS is single-threaded anyway).
+void pin_blas_to_one_thread() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    using SetThreads = void (*)(int);
+    if (auto f = reinterpret_cast<SetThreads>(::dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) f(1);
+  });
+}
+}  // namespace
+
+SparseCholesky::SparseCholesky() : impl_(std::make_unique<Impl>()) { pin_blas_to_one_thread(); }
 SparseCholesky::~SparseCholesky() = default;
 
 namespace {

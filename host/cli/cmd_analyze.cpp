@@ -1,11 +1,114 @@
-// Placeholder registration until the 'analyze' command lands; it says so and exits 2.
+// `cortexfold analyze run.h5 [--steps s1,s2,..] [--texture A1|A2|A1curv] [--smooth-time T]
+//  [--eigenpairs N] [--mass consistent|lumped] [--no-map-back]`
+// Adds /analysis/<step> (docs/hdf5-schema.md §3) for every snapshot of a simulation result:
+// curvature textures, smoothing, Laplace-Beltrami eigenpairs, nodal domains, selection, sphere
+// map and its quality. The file is edited on a copy and renamed over the original when every
+// snapshot is done (an interrupted analyze leaves the original untouched).
+#include <fmt/format.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <memory>
+
+#include "host/analysis/analysis_h5.hpp"
+#include "host/analysis/compare.hpp"
+#include "host/analysis/smoothing.hpp"
 #include "host/cli/commands.hpp"
 #include "host/core/error.hpp"
+#include "host/output/h5file.hpp"
+#include "host/output/schema.hpp"
 
 namespace cf::cli {
-void register_analyze(CLI::App& app) {
-  auto* sub = app.add_subcommand("analyze", "(not available in this build yet)");
-  sub->allow_extras();
-  sub->callback([] { throw UsageError("'cortexfold analyze' is not available in this build yet"); });
+namespace {
+
+struct AnalyzeArgs {
+  std::string file, texture = "A1", mass = "consistent";
+  std::vector<long long> steps;
+  double smooth_time = -1;
+  int eigenpairs = 10;
+  bool no_map_back = false;
+};
+
+void run(const AnalyzeArgs& a) {
+  using namespace cf::analysis;
+  CompareOptions opt;
+  if (a.texture == "A1")
+    opt.texture = TextureKind::A1;
+  else if (a.texture == "A2")
+    opt.texture = TextureKind::A2;
+  else if (a.texture == "A1curv")
+    opt.texture = TextureKind::A1Curvature;
+  else
+    throw UsageError("--texture '" + a.texture + "': use A1, A2 or A1curv");
+  if (a.mass != "consistent" && a.mass != "lumped") throw UsageError("--mass: use consistent or lumped");
+  opt.mass = a.mass == "lumped" ? MassKind::Lumped : MassKind::Consistent;
+  if (a.eigenpairs < 8) throw UsageError("--eigenpairs must be >= 8 (lambda0 + six + one)");
+  opt.eigen.num_pairs = a.eigenpairs;
+
+  h5::File f = h5::File::open_update(a.file);
+  if (!h5::has_surface_group(f))
+    throw DataError("h5-schema", a.file + ": no /mesh/surface group: is this a `cortexfold simulate` result?");
+  const MatX3i tri = h5::read_surface_group(f).triangles_local;
+  Eigen::Matrix3d Minv = Eigen::Matrix3d::Identity();
+  if (!a.no_map_back && f.exists("/perturbation/M_inv")) {
+    auto m = f.read_double("/perturbation/M_inv");
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) Minv(i, j) = m[static_cast<size_t>(3 * i + j)];
+  }
+  std::vector<long long> steps = a.steps;
+  const auto all = h5::list_snapshots(f);
+  if (steps.empty()) steps.assign(all.begin(), all.end());
+  for (long long s : steps)
+    if (!std::binary_search(all.begin(), all.end(), s))
+      throw UsageError(fmt::format("--steps: {} has no snapshot at step {}", a.file, s));
+  int done = 0, failed = 0;
+  for (long long s : steps) {
+    const std::string g = "/analysis/" + h5::snapshot_group_name(s).substr(std::string("/snapshots/").size());
+    if (f.exists(g)) {
+      fmt::print("step {}: already analysed, kept\n", s);
+      continue;
+    }
+    const auto snap = h5::read_snapshot(f, s, false);
+    SurfaceMesh surf{snap.surface_positions, tri, fmt::format("{} step {}", a.file, s)};
+    for (Eigen::Index i = 0; i < surf.V.rows(); ++i) surf.V.row(i) = (Minv * surf.V.row(i).transpose()).transpose();
+    const real_t T = a.smooth_time >= 0 ? a.smooth_time : default_smoothing_time(surface_area(surf));
+    try {
+      SurfaceAnalysis r = analyze_surface(surf, opt, T);
+      write_surface_analysis(f, g, surf, r, opt, T);
+      f.set_attr(g, "mapped_back", static_cast<std::int64_t>(!Minv.isIdentity()));
+      fmt::print("step {} (t = {:.4g}): status {}, selection (u{}, u{}, u{}), map flipped {}, degree {:.3f}, GI {:.4f}\n",
+                 s, snap.t, r.status, r.selection.index[0], r.selection.index[1], r.selection.index[2],
+                 r.quality.flipped, r.quality.degree, r.shape.gyrification_index);
+      done += r.status == "OK";
+      failed += r.status != "OK";
+    } catch (const DataError& e) {
+      // The surface of this snapshot is refused by the input checks (e.g. it touches itself):
+      // record why and go on with the other snapshots.
+      f.create_group(g);
+      f.set_attr(g, "status", std::string("INPUT: ") + e.what());
+      fmt::print("step {}: not analysed: {}\n", s, e.what());
+      ++failed;
+    }
+  }
+  f.commit();
+  fmt::print("{}: {} snapshots analysed OK, {} with a non-OK status\n", a.file, done, failed);
+  if (failed > 0) throw DataError("analysis-status", a.file + ": " + std::to_string(failed) +
+                                                         " snapshot(s) with a non-OK status (see /analysis/<step> status)");
 }
+
+}  // namespace
+
+void register_analyze(CLI::App& app) {
+  auto a = std::make_shared<AnalyzeArgs>();
+  auto* sub = app.add_subcommand("analyze", "add the spectral analysis of every snapshot to a simulation result");
+  sub->add_option("file", a->file, "result of `cortexfold simulate` (edited atomically)")->required();
+  sub->add_option("--steps", a->steps, "only these snapshot steps")->delimiter(',');
+  sub->add_option("--texture", a->texture, "texture to smooth: A1 (the paper's), A2, A1curv");
+  sub->add_option("--smooth-time", a->smooth_time, "heat smoothing time T, length^2 (default 5e-4 area/4pi)");
+  sub->add_option("--eigenpairs", a->eigenpairs, "Laplace-Beltrami eigenpairs (default 10)");
+  sub->add_option("--mass", a->mass, "consistent (default) or lumped");
+  sub->add_flag("--no-map-back", a->no_map_back, "analyse the perturbed surfaces as simulated (default: map back by M_ab^-1)");
+  sub->callback([a] { run(*a); });
+}
+
 }  // namespace cf::cli

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "host/analysis/analysis_h5.hpp"
 #include "host/analysis/compare.hpp"
 #include "host/analysis/smoothing.hpp"
 #include "host/cli/commands.hpp"
@@ -38,14 +39,6 @@ struct CompareCli {
   std::string out, vtu, gifti;
 };
 
-std::vector<double> to_vec(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
-
-std::vector<double> to_rowmajor(const Eigen::MatrixXd& m) {
-  std::vector<double> r(static_cast<size_t>(m.size()));
-  for (Eigen::Index i = 0; i < m.rows(); ++i)
-    for (Eigen::Index j = 0; j < m.cols(); ++j) r[static_cast<size_t>(i * m.cols() + j)] = m(i, j);
-  return r;
-}
 
 // A triangle-surface VTU (ASCII, cell type 5) with per-vertex scalar and 3-vector fields.
 // host/io/vtu.hpp writes tetrahedral meshes only, so the few lines of XML are written here.
@@ -92,51 +85,6 @@ std::vector<std::pair<std::string, Eigen::VectorXd>> vertex_fields(const Surface
   return f;
 }
 
-void write_h5_surface(h5::File& f, const std::string& g, const SurfaceMesh& s, const SurfaceAnalysis& r,
-                      const CompareOptions& opt, double T) {
-  const hsize_t nv = static_cast<hsize_t>(s.V.rows());
-  f.create_group(g);
-  f.set_attr(g, "source", s.source);
-  f.set_attr(g, "status", r.status);
-  f.set_attr(g, "area", r.shape.area);
-  f.set_attr(g, "volume", r.shape.volume);
-  f.set_attr(g, "hull_area", r.shape.hull_area);
-  f.set_attr(g, "gyrification_index", r.shape.gyrification_index);
-  f.set_attr(g, "degenerate_triangles", static_cast<std::int64_t>(r.check.degenerate_faces));
-  f.set_attr(g, "clamped_triangles", static_cast<std::int64_t>(r.clamped_faces));
-  f.write(g + "/textures/A1", to_vec(r.a1), {nv});
-  f.write(g + "/textures/A1_curv", to_vec(r.a1_curvature), {nv});
-  f.write(g + "/textures/A2", to_vec(r.a2), {nv});
-  const std::string sm = g + "/textures/" + to_string(opt.texture) + "_smoothed";
-  f.write(sm, to_vec(r.texture), {nv});
-  f.set_attr(sm, "T", T);
-  f.set_attr(sm, "steps", static_cast<std::int64_t>(opt.smooth_steps));
-  const hsize_t k = static_cast<hsize_t>(r.eig.values.size());
-  f.write(g + "/eigen/values", to_vec(r.eig.values), {k});
-  f.write(g + "/eigen/vectors", to_rowmajor(r.eig.vectors), {nv, k});
-  f.set_attr(g + "/eigen", "mass", to_string(opt.mass));
-  f.set_attr(g + "/eigen", "shift", opt.eigen.sigma);
-  f.set_attr(g + "/eigen", "tol", opt.eigen.tol);
-  f.set_attr(g + "/eigen", "n_requested", static_cast<std::int64_t>(opt.eigen.num_pairs));
-  f.set_attr(g + "/eigen", "backend", r.eig.backend);
-  f.set_attr(g + "/eigen", "max_residual", r.eig.max_residual);
-  f.set_attr(g + "/eigen", "orthonormality_error", r.eig.orthonormality_error);
-  f.set_attr(g + "/eigen", "lambda0_ratio", r.eig.lambda0_ratio);
-  std::vector<std::int32_t> nodal(r.selection.nodal_count.begin(), r.selection.nodal_count.end());
-  f.write(g + "/sphere/nodal_domains", nodal, {static_cast<hsize_t>(nodal.size())});
-  f.write(g + "/sphere/selected", std::vector<std::int32_t>(r.selection.index.begin(), r.selection.index.end()), {3});
-  f.write(g + "/sphere/signs", std::vector<std::int32_t>(r.selection.sign.begin(), r.selection.sign.end()), {3});
-  f.write(g + "/sphere/corr", std::vector<double>(r.selection.corr.begin(), r.selection.corr.end()), {3});
-  if (r.sphere.rows() > 0)
-    f.write(g + "/sphere/coords", std::vector<double>(r.sphere.data(), r.sphere.data() + r.sphere.size()), {nv, 3});
-  f.set_attr(g + "/sphere", "status", r.selection.status);
-  f.set_attr(g + "/sphere", "flipped", static_cast<std::int64_t>(r.quality.flipped));
-  f.set_attr(g + "/sphere", "flipped_area_fraction", r.quality.flipped_area_fraction);
-  f.set_attr(g + "/sphere", "degree", r.quality.degree);
-  f.set_attr(g + "/sphere", "min_spherical_area", r.quality.min_spherical_area);
-  f.set_attr(g + "/sphere", "max_spherical_area", r.quality.max_spherical_area);
-  f.set_attr(g + "/sphere", "gate_passed", static_cast<std::int64_t>(r.gate_passed));
-}
 
 void print_surface(const char* tag, const SurfaceMesh& s, const SurfaceAnalysis& r) {
   fmt::print("{} {}: {} vertices, {} triangles; area {:.6g}, volume {:.6g}, gyrification index {:.4f}", tag, s.source,
@@ -205,8 +153,8 @@ void run_compare(const CompareCli& c) {
     h5::write_provenance(f, fmt::format("cortexfold compare {} {} --texture {} --smooth-time {} --eigenpairs {} --mass {}",
                                         c.a, c.b, c.texture, c.smooth_time, c.eigenpairs, c.mass),
                          omp_get_max_threads());
-    write_h5_surface(f, "/A", A, r.a, opt, r.smooth_time);
-    write_h5_surface(f, "/B", B, r.b, opt, r.smooth_time);
+    write_surface_analysis(f, "/A", A, r.a, opt, r.smooth_time);
+    write_surface_analysis(f, "/B", B, r.b, opt, r.smooth_time);
     f.create_group("/correlation");
     f.set_attr("/correlation", "plain_ab", r.r_ab.r);
     f.set_attr("/correlation", "area_ab", r.r_ab_weighted.r);

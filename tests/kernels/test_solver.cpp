@@ -346,9 +346,9 @@ TEST(Solver, MemoryEstimateMatchesStateBytes) {
   const auto got = static_cast<double>(s.state_bytes());
   EXPECT_GT(got, 0);
   EXPECT_NEAR(est / got, 1.0, 0.2) << "estimate " << est << " state " << got;
-  // and the per-tet part dominates: doubling the tets at fixed nodes adds 140 bytes each
+  // and the per-tet part: 1000 more tets at fixed nodes add 156 bytes each
   EXPECT_NEAR(static_cast<double>(estimate_solver_bytes(1000, 2000, 0) - estimate_solver_bytes(1000, 1000, 0)),
-              140.0 * 1000, 140.0 * 40);
+              156.0 * 1000, 156.0 * 40);
 }
 }  // namespace
 }  // namespace cf
