@@ -14,6 +14,7 @@ PKGS=(
   python3-numpy python3-h5py python3-matplotlib python3-nibabel
   clang libclang-rt-14-dev
   openmpi-bin libopenmpi-dev
+  slurm-wlm munge
 )
 if [ -n "${CORTEXFOLD_SKIP_APT:-}" ]; then exit 0; fi
 missing=()

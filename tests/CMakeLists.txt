@@ -28,3 +28,8 @@ foreach(script ${cli_scripts})
     ENVIRONMENT "OMP_NUM_THREADS=2;CORTEXFOLD_SHARED_DIR=${CORTEXFOLD_SHARED_DIR};CORTEXFOLD_SOURCE_DIR=${CMAKE_SOURCE_DIR};CORTEXFOLD_BINARY_DIR=${CMAKE_BINARY_DIR}"
     SKIP_RETURN_CODE 77)
 endforeach()
+
+# The Slurm path on a one-machine cluster (label slow; skips unless root with slurm-wlm).
+add_test(NAME slurm.study COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_study.sh $<TARGET_FILE:cortexfold>)
+set_tests_properties(slurm.study PROPERTIES LABELS "slow" SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
+  ENVIRONMENT "OMP_NUM_THREADS=2;CORTEXFOLD_SOURCE_DIR=${CMAKE_SOURCE_DIR};CORTEXFOLD_BINARY_DIR=${CMAKE_BINARY_DIR}")

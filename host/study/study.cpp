@@ -532,6 +532,8 @@ fs::path run_study(const StudyConfig& cfg, const StudyOptions& opt) {
   fs::create_directories(cfg.out_dir);
   check_writable(cfg.out_dir / "summary.h5");
   if (opt.slurm) {
+    // The reference mesh is generated here, once, so the array tasks do not all generate it.
+    prepare(cfg, opt.quiet);
     SlurmOptions so;
     so.binary = opt.binary;
     so.config = opt.config_path.empty() ? fs::path() : fs::absolute(opt.config_path);
