@@ -1,0 +1,65 @@
+// Study configuration: the embedded default, the paper's config, and rejections.
+#include <gtest/gtest.h>
+
+#include "host/core/error.hpp"
+#include "host/study/grid.hpp"
+#include "host/study/study.hpp"
+#include "testutil.hpp"
+
+namespace cf {
+namespace {
+
+TEST(StudyConfig, EmbeddedDefaultIsA3x3GridOnAGradedEllipsoid) {
+  StudyConfig c = load_study_config("");
+  EXPECT_EQ(c.grid.size(), 9);
+  EXPECT_EQ(c.grid.a.values, (std::vector<double>{0.9, 1.0, 1.1}));
+  EXPECT_EQ(c.grid.reference_index(), 4);
+  ASSERT_TRUE(c.generate.has_value());
+  EXPECT_EQ(c.generate->algorithm3d, 1);  // Delaunay: deterministic
+  EXPECT_DOUBLE_EQ(c.generate->h, 0.028);
+  EXPECT_EQ(c.snapshot_t, (std::vector<double>{0.0112, 0.2012, 0.4919}));
+  EXPECT_EQ(c.textures.size(), 2u);
+}
+
+TEST(StudyConfig, PaperConfigHasThe121MembersAndSeedTimeStep) {
+  const auto src = std::string(kSourceDir) + "/studies/paper.toml";
+  StudyConfig c = load_study_config(src);
+  EXPECT_EQ(c.grid.size(), 121);
+  EXPECT_DOUBLE_EQ(c.grid.a.values.front(), 0.9);
+  EXPECT_DOUBLE_EQ(c.grid.a.values.back(), 1.1);
+  EXPECT_DOUBLE_EQ(c.grid.a.values[5], 1.0);  // rounded grid values: the reference is exact
+  EXPECT_EQ(c.snapshot_steps, (std::vector<long long>{500, 9000, 22000}));
+  EXPECT_DOUBLE_EQ(c.sim.solver.a, 0.01);
+  EXPECT_DOUBLE_EQ(c.sim.solver.time_step(), 0.05 * 0.01 * std::sqrt(0.01 / 5.0));
+}
+
+TEST(StudyConfig, MemberMatrixAndNames) {
+  StudyGrid g{AxisRange::from_range(0.9, 1.1, 0.1), AxisRange{{1.0, 1.05}}};
+  auto m = g.members();
+  ASSERT_EQ(m.size(), 6u);
+  EXPECT_EQ(m[3].name(), "a1.0000_b1.0500");
+  EXPECT_EQ(m[3].index, 3);
+  EXPECT_NEAR(m[5].M().determinant(), 1.0, 1e-15);  // c = 1/(ab): volume preserved
+  EXPECT_EQ(g.reference_index(), 2);
+}
+
+TEST(StudyConfig, RejectsBadValuesNamingTheKey) {
+  auto expect_usage = [](const std::string& text, const std::string& fragment) {
+    try {
+      parse_study_config(text, "s.toml", ".");
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const UsageError& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  };
+  expect_usage("[mesh.generate]\nsize = 0.1\n[grid]\na = [1.1, 0.9, 0.1]\n", "grid.a");
+  expect_usage("[mesh.generate]\nsize = 0.1\n[snapshots]\nsteps = [-5]\n", "snapshots.steps");
+  expect_usage("[mesh.generate]\nsize = 0.1\n[analysis]\ntextures = [\"A7\"]\n", "A7");
+  expect_usage("[mesh.generate]\nsize = 0.1\n[analysis]\nmass = \"heavy\"\n", "analysis.mass");
+  expect_usage("[mesh]\npath = \"x.mesh\"\n[mesh.generate]\nsize = 0.1\n", "not both");
+  expect_usage("[grid]\na = [1, 1, 0]\n", "[mesh]");
+  expect_usage("[mesh.generate]\nsize = 0.1\n[mechanics]\nmu_grey = 2\n", "mu_grey");
+}
+
+}  // namespace
+}  // namespace cf
