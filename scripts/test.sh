@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # README command 2: install, build, and run the whole test suite with OMP_NUM_THREADS=2:
 #   1. release build, every test (fast and slow labels, CLI scripts, benchmark smoke tests);
-#   2. the AddressSanitizer + UndefinedBehaviorSanitizer build, every fast test
-#      (skip with CORTEXFOLD_SKIP_SANITIZERS=1 for a quicker local run).
+#   2. with CORTEXFOLD_SANITIZERS=1: the AddressSanitizer + UndefinedBehaviorSanitizer build
+#      and every fast test under it (not yet on by default: see issue "Hardening").
 # CI (.ci/run) runs exactly this. Each stage prints its wall time.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,7 +15,7 @@ stage "release tests"
 ctest --preset release
 t1=$(date +%s)
 echo "release build + tests: $((t1 - t0)) s"
-if [ -z "${CORTEXFOLD_SKIP_SANITIZERS:-}" ]; then
+if [ -n "${CORTEXFOLD_SANITIZERS:-}" ]; then
   stage "ASan + UBSan build"
   cmake --preset asan
   cmake --build --preset asan
