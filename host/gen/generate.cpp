@@ -285,6 +285,19 @@ void check_ellipsoid_spec(const EllipsoidSpec& s) {
   if (s.optimize < 0) bad(fmt::format("optimize must be >= 0 (got {})", s.optimize));
 }
 
+
+// gmsh's 3-D meshing with its terminal output captured when quiet; on failure the captured
+// text is handed to `captured` for the error message.
+static void generate_volume_mesh(bool quiet, std::string& captured) {
+  OutputCapture capture(quiet);
+  try {
+    gmsh::model::mesh::generate(3);
+  } catch (...) {
+    captured = capture.release();
+    throw;
+  }
+}
+
 TetMesh generate_ellipsoid(const EllipsoidSpec& spec) {
   check_ellipsoid_spec(spec);
   const bool graded = spec.h_core > spec.h;
@@ -331,15 +344,7 @@ TetMesh generate_ellipsoid(const EllipsoidSpec& spec) {
         gmsh::option::setNumber("Mesh.MeshSizeMin", spec.h);
         gmsh::option::setNumber("Mesh.MeshSizeMax", spec.h);
       }
-      {
-        OutputCapture capture(!spec.verbose);
-        try {
-          gmsh::model::mesh::generate(3);
-        } catch (...) {
-          captured = capture.release();
-          throw;
-        }
-      }
+      generate_volume_mesh(!spec.verbose, captured);
       mesh = take_tets_from_gmsh(source, surface_triangles);
     } catch (const std::string& e) {
       std::string msg = source + ": gmsh failed: " + e;
@@ -425,15 +430,7 @@ TetMesh mesh_surface_interior(const SurfaceMesh& s, const SurfaceMeshingOptions&
       const int loop = gmsh::model::geo::addSurfaceLoop(patch_tags);
       gmsh::model::geo::addVolume({loop});
       gmsh::model::geo::synchronize();
-      {
-        OutputCapture capture(!opt.verbose);
-        try {
-          gmsh::model::mesh::generate(3);
-        } catch (...) {
-          captured = capture.release();
-          throw;
-        }
-      }
+      generate_volume_mesh(!opt.verbose, captured);
       mesh = take_tets_from_gmsh(source, surface_triangles);
     } catch (const std::string& e) {
       std::string msg = "gmsh could not mesh the interior: " + e;
