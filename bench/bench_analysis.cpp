@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "host/core/allocator.hpp"
 #include "host/analysis/compare.hpp"
 #include "host/analysis/icosphere.hpp"
 #include "host/analysis/smoothing.hpp"
@@ -33,10 +34,14 @@ double peak_rss_mb() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  cf::tune_allocator_for_large_arrays();
   std::vector<int> levels = {5, 6, 7};
   int eigenpairs = 10;
+  bool overlap = true;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--smoke")) {
+    if (!std::strcmp(argv[i], "--no-overlap")) {
+      overlap = false;
+    } else if (!std::strcmp(argv[i], "--smoke")) {
       levels = {3};
     } else if (!std::strcmp(argv[i], "--large")) {
       levels = {5, 6, 7, 8};
@@ -48,7 +53,7 @@ int main(int argc, char** argv) {
     } else if (!std::strcmp(argv[i], "--eigenpairs") && i + 1 < argc) {
       eigenpairs = std::atoi(argv[++i]);
     } else {
-      fmt::print(stderr, "usage: {} [--smoke] [--large] [--levels 5,6,7] [--eigenpairs 10]\n", argv[0]);
+      fmt::print(stderr, "usage: {} [--smoke] [--large] [--levels 5,6,7] [--eigenpairs 10] [--no-overlap]\n", argv[0]);
       return 2;
     }
   }
@@ -61,6 +66,7 @@ int main(int argc, char** argv) {
     const SurfaceMesh B = make_brainlike_surface(level, 0.05, 9.0);  // the "second surface"
     CompareOptions opt;
     opt.eigen.num_pairs = eigenpairs;
+    opt.overlap_chains = overlap;
     const double T = default_smoothing_time(4.0 * 3.14159);
     SurfaceAnalysis b = analyze_surface(B, opt, T);  // untimed: the other side
     // Only B's map, texture and vertex areas are needed for the resampling: drop its

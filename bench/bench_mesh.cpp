@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "host/core/allocator.hpp"
 #include "host/gen/generate.hpp"
 #include "host/mesh/quality.hpp"
 
@@ -51,6 +52,7 @@ void bench_quality(benchmark::State& st, double h) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  cf::tune_allocator_for_large_arrays();
   bool smoke = false;
   std::vector<char*> args;
   for (int i = 0; i < argc; ++i) {

@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "host/core/allocator.hpp"
 #include "host/core/error.hpp"
 #include "host/gen/generate.hpp"
 #include "host/mesh/normalize.hpp"
@@ -97,6 +98,7 @@ std::vector<std::string> split(const std::string& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  cf::tune_allocator_for_large_arrays();
   bool smoke = false, use_gmsh = true;
   std::string isa = "avx512";
   long min_tets_per_thread = 0;

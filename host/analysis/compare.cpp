@@ -1,6 +1,9 @@
 #include "host/analysis/compare.hpp"
 
+#include <omp.h>
+
 #include <chrono>
+#include <exception>
 #include <cmath>
 #include <limits>
 
@@ -70,12 +73,64 @@ SurfaceAnalysis analyze_surface(const SurfaceMesh& s, const CompareOptions& opt,
   so.total_time = smooth_time;
   so.steps = opt.smooth_steps;
   so.force_simplicial = opt.eigen.force_simplicial;
-  SparseCholesky chol;  // shared by smoothing and eigensolver (same pattern: one analysis)
-  r.texture = heat_smooth(op.K, Mused, raw, so, &chol);
-  r.times.smoothing = sw.lap();
-
-  r.eig = laplace_beltrami_eigenpairs(op.K, Mused, s.V, opt.eigen, &chol);
-  r.times.eigen = sw.lap();
+  // The smoothing chain (factor M + dtau K, N solves; then the convex hull) and the eigen
+  // chain (factor K - sigma M, ARPACK) are independent: with >= 2 threads they run side by side,
+  // one thread each (measured on a 164k-vertex surface: whole analysis 3.6-4.0 s instead of
+  // 5.0-5.9 s one after the other, bench/bench_analysis --levels 7 [--no-overlap]). The
+  // sequential path is a plain call, not an `if (false)` parallel region: inside one, CHOLMOD +
+  // OpenBLAS ran 5x slower here.
+  // Each chain is sequential inside (BLAS pinned to one thread, nested OpenMP regions inactive),
+  // so the bits do not depend on the thread count; the cost is a second symbolic analysis and
+  // two Cholesky factors alive at once.
+  double t_smooth = 0, t_shape = 0, t_eigen = 0;
+  auto smoothing_chain = [&] {
+    Stopwatch w;
+    SparseCholesky chol;
+    r.texture = heat_smooth(op.K, Mused, raw, so, &chol);
+    chol.clear();
+    t_smooth = w.lap();
+    if (opt.global_shape) r.shape = global_shape(s);
+    t_shape = w.lap();
+  };
+  auto eigen_chain = [&] {
+    Stopwatch w;
+    r.eig = laplace_beltrami_eigenpairs(op.K, Mused, s.V, opt.eigen, nullptr);
+    t_eigen = w.lap();
+  };
+  const bool side_by_side = opt.overlap_chains && s.num_vertices() <= opt.overlap_max_vertices &&
+                            omp_get_max_threads() > 1 && !omp_in_parallel();
+  if (side_by_side) {
+    std::exception_ptr err_smooth, err_eigen;
+#pragma omp parallel sections num_threads(2)
+    {
+#pragma omp section
+      {
+        try {
+          smoothing_chain();
+        } catch (...) {
+          err_smooth = std::current_exception();
+        }
+      }
+#pragma omp section
+      {
+        try {
+          eigen_chain();
+        } catch (...) {
+          err_eigen = std::current_exception();
+        }
+      }
+    }
+    if (err_smooth) std::rethrow_exception(err_smooth);
+    if (err_eigen) std::rethrow_exception(err_eigen);
+  } else {
+    smoothing_chain();
+    eigen_chain();
+  }
+  r.times.smoothing = t_smooth;
+  r.times.shape = t_shape;
+  r.times.eigen = t_eigen;
+  r.times.overlapped = side_by_side;
+  sw.lap();
 
   r.selection = select_eigenfunctions(r.eig, Mused, s.V, adj, opt.selection);
   r.times.selection = sw.lap();
@@ -96,8 +151,6 @@ SurfaceAnalysis analyze_surface(const SurfaceMesh& s, const CompareOptions& opt,
   else
     r.status = "OK";
 
-  if (opt.global_shape) r.shape = global_shape(s);
-  r.times.shape = sw.lap();
   return r;
 }
 

@@ -50,12 +50,21 @@ struct CompareOptions {
   OperatorOptions operators;
   SurfaceCheckOptions check;
   bool global_shape = true;  ///< compute the convex hull and gyrification index
+  /// Run the smoothing chain (+ convex hull) and the eigen chain side by side when >= 2 OpenMP
+  /// threads are available and the surface has at most `overlap_max_vertices` vertices (same
+  /// bits either way). Side by side, two Cholesky factors are alive at once: measured peak RSS
+  /// 470 vs 290 MB at 164k vertices, 1.58 vs 0.98 GB at 655k (bench/bench_analysis), so large
+  /// surfaces run the chains one after the other to bound memory.
+  bool overlap_chains = true;
+  index_t overlap_max_vertices = 300000;
 };
 
-/// Wall-clock seconds per phase (informational; never asserted).
+/// Wall-clock seconds per phase (informational; never asserted). With `overlapped`, smoothing
+/// + shape ran at the same time as eigen (wall time of the pair = the larger of the two).
 struct PhaseTimes {
   double check = 0, operators = 0, textures = 0, smoothing = 0, eigen = 0, selection = 0, map = 0,
          shape = 0;
+  bool overlapped = false;
 };
 
 struct SurfaceAnalysis {

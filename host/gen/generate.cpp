@@ -19,6 +19,8 @@
 #include <sstream>
 #include <vector>
 
+#include <omp.h>
+
 #include "host/core/error.hpp"
 
 namespace cf {
@@ -34,9 +36,12 @@ std::mutex& gmsh_mutex() {
 
 // One gmsh::initialize/finalize pair, serialised by a process-wide mutex (gmsh is a global
 // singleton). Terminal output off unless verbose; the logger keeps messages for errors.
+// gmsh applies General.NumThreads with omp_set_num_threads(), which changes the thread count of
+// the whole process (its default, 1, made every simulation after a generated mesh - e.g. all
+// members of `cortexfold study` - run on one thread); the session restores the caller's count.
 class GmshSession {
  public:
-  GmshSession(bool verbose, int threads) : lock_(gmsh_mutex()) {
+  GmshSession(bool verbose, int threads) : lock_(gmsh_mutex()), saved_threads_(omp_get_max_threads()) {
     gmsh::initialize(0, nullptr, /*readConfigFiles=*/false);
     gmsh::option::setNumber("General.Terminal", verbose ? 1 : 0);
     gmsh::option::setNumber("General.NumThreads", threads);
@@ -48,12 +53,14 @@ class GmshSession {
       gmsh::finalize();
     } catch (...) {  // finalize must not throw out of a destructor
     }
+    omp_set_num_threads(saved_threads_);
   }
   GmshSession(const GmshSession&) = delete;
   GmshSession& operator=(const GmshSession&) = delete;
 
  private:
   std::unique_lock<std::mutex> lock_;
+  int saved_threads_;
 };
 
 // HXT's boundary recovery (a TetGen derivative) prints its "PLC Error: ... intersect at point

@@ -1,7 +1,9 @@
 // The whole pipeline on synthetic surfaces.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "host/analysis/compare.hpp"
 #include "host/analysis/icosphere.hpp"
@@ -80,4 +82,28 @@ TEST(Compare, BadInputRefusedNamingTheSurface) {
     EXPECT_EQ(e.kind(), "inverted-surface");
     EXPECT_NE(std::string(e.what()).find("inverted.off"), std::string::npos);
   }
+}
+
+// The smoothing and eigen chains run side by side (2 threads) or one after the other
+// (1 thread, or overlap off): every output bit must be the same.
+TEST(Compare, SideBySideChainsGiveTheSameBitsAsSequential) {
+  const SurfaceMesh s = make_brainlike_surface(4);
+  CompareOptions seq;
+  seq.overlap_chains = false;
+  CompareOptions par;
+  ASSERT_GE(omp_get_max_threads(), 2) << "run with OMP_NUM_THREADS >= 2";
+  const real_t T = default_smoothing_time(4 * M_PI);
+  const SurfaceAnalysis a = analyze_surface(s, seq, T), b = analyze_surface(s, par, T);
+  EXPECT_FALSE(a.times.overlapped);
+  EXPECT_TRUE(b.times.overlapped);
+  auto same = [](const Eigen::MatrixXd& x, const Eigen::MatrixXd& y) {
+    return x.rows() == y.rows() && x.cols() == y.cols() &&
+           std::memcmp(x.data(), y.data(), sizeof(double) * static_cast<size_t>(x.size())) == 0;
+  };
+  EXPECT_TRUE(same(a.texture, b.texture));
+  EXPECT_TRUE(same(a.eig.values, b.eig.values));
+  EXPECT_TRUE(same(a.eig.vectors, b.eig.vectors));
+  EXPECT_TRUE(same(a.sphere, b.sphere));
+  EXPECT_EQ(a.shape.hull_area, b.shape.hull_area);
+  EXPECT_EQ(a.status, b.status);
 }

@@ -1,5 +1,7 @@
 // generate_ellipsoid: geometry (volume, nodes on the analytic surface), validity (positive tets,
 // closed surface, no unused nodes), grading, determinism, and spec checking.
+#include <omp.h>
+
 #include <cmath>
 #include <numbers>
 
@@ -73,6 +75,22 @@ TEST(GenerateEllipsoid, UnitSphereVolumeWithinOnePercent) {
   EXPECT_GT(q.min_radius_ratio, 0.0);
   EXPECT_GT(q.mean_radius_ratio, 0.7);  // gmsh-optimised meshes average ~0.9
   EXPECT_NE(m.source.find("ellipsoid"), std::string::npos);
+}
+
+// gmsh sets the process's OpenMP thread count from General.NumThreads; generation must hand
+// the caller's count back (it once left every later simulation of `cortexfold study` on one
+// thread).
+TEST(GenerateEllipsoid, LeavesTheCallersOpenMpThreadCountUnchanged) {
+  const int before = omp_get_max_threads();
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(3);
+    EllipsoidSpec s;
+    s.h = 0.2;
+    s.threads = threads;
+    generate_ellipsoid(s);
+    EXPECT_EQ(omp_get_max_threads(), 3) << "after generating with " << threads << " gmsh thread(s)";
+  }
+  omp_set_num_threads(before);
 }
 
 TEST(GenerateEllipsoid, TriaxialNodesOnSurfaceAndVolume) {
