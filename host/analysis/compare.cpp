@@ -80,21 +80,20 @@ SurfaceAnalysis analyze_surface(const SurfaceMesh& s, const CompareOptions& opt,
   // sequential path is a plain call, not an `if (false)` parallel region: inside one, CHOLMOD +
   // OpenBLAS ran 5x slower here.
   // Each chain is sequential inside (BLAS pinned to one thread, nested OpenMP regions inactive),
-  // so the bits do not depend on the thread count; the cost is a second symbolic analysis and
-  // two Cholesky factors alive at once.
+  // so the bits do not depend on the thread count (the symbolic analysis does not change the
+  // factor's values); the cost is a second symbolic analysis and two factors alive at once.
   double t_smooth = 0, t_shape = 0, t_eigen = 0;
-  auto smoothing_chain = [&] {
+  auto smoothing_chain = [&](SparseCholesky& chol, bool release) {
     Stopwatch w;
-    SparseCholesky chol;
     r.texture = heat_smooth(op.K, Mused, raw, so, &chol);
-    chol.clear();
+    if (release) chol.clear();
     t_smooth = w.lap();
     if (opt.global_shape) r.shape = global_shape(s);
     t_shape = w.lap();
   };
-  auto eigen_chain = [&] {
+  auto eigen_chain = [&](SparseCholesky& chol) {
     Stopwatch w;
-    r.eig = laplace_beltrami_eigenpairs(op.K, Mused, s.V, opt.eigen, nullptr);
+    r.eig = laplace_beltrami_eigenpairs(op.K, Mused, s.V, opt.eigen, &chol);
     t_eigen = w.lap();
   };
   const bool side_by_side = opt.overlap_chains && s.num_vertices() <= opt.overlap_max_vertices &&
@@ -106,7 +105,8 @@ SurfaceAnalysis analyze_surface(const SurfaceMesh& s, const CompareOptions& opt,
 #pragma omp section
       {
         try {
-          smoothing_chain();
+          SparseCholesky chol;
+          smoothing_chain(chol, true);
         } catch (...) {
           err_smooth = std::current_exception();
         }
@@ -114,7 +114,8 @@ SurfaceAnalysis analyze_surface(const SurfaceMesh& s, const CompareOptions& opt,
 #pragma omp section
       {
         try {
-          eigen_chain();
+          SparseCholesky chol;
+          eigen_chain(chol);
         } catch (...) {
           err_eigen = std::current_exception();
         }
@@ -123,8 +124,11 @@ SurfaceAnalysis analyze_surface(const SurfaceMesh& s, const CompareOptions& opt,
     if (err_smooth) std::rethrow_exception(err_smooth);
     if (err_eigen) std::rethrow_exception(err_eigen);
   } else {
-    smoothing_chain();
-    eigen_chain();
+    // One after the other, the two matrices share one symbolic analysis (same pattern; METIS,
+    // which CHOLMOD picks on large surfaces, costs as much as a numeric factorisation).
+    SparseCholesky chol;
+    smoothing_chain(chol, false);
+    eigen_chain(chol);
   }
   r.times.smoothing = t_smooth;
   r.times.shape = t_shape;

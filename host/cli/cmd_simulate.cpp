@@ -1,6 +1,7 @@
 // `cortexfold simulate MESH --out run.h5 (--steps N | --t-end T) [--snapshot-steps ..]
 //  [--snapshot-t ..] [--perturb a,b] [--config run.toml] [--set section.key=value ...]
-//  [--checkpoint PATH] [--checkpoint-every N] [--checkpoint-seconds S] [--resume | --fresh] [--quiet]`
+//  [--checkpoint PATH] [--checkpoint-every N] [--checkpoint-seconds S] [--resume | --fresh]
+//  [--memory-limit SIZE|off] [--quiet]`
 // Loads, validates, normalises and reorders the mesh, applies M_ab, runs the growth solver
 // (host/sim/run.hpp) and writes the HDF5 result (docs/hdf5-schema.md).
 #include <fmt/format.h>
@@ -23,7 +24,7 @@ namespace cf::cli {
 namespace {
 
 struct SimulateArgs {
-  std::string mesh, out, config, checkpoint;
+  std::string mesh, out, config, checkpoint, memory_limit;
   std::vector<double> perturb;
   long long checkpoint_every = 0;
   double checkpoint_seconds = 300;
@@ -61,15 +62,24 @@ void run_simulate(const SimulateArgs& a) {
     throw UsageError("a checkpoint of an interrupted run exists at " + spec.checkpoint.string() +
                      ": add --resume to continue it, or --fresh to start over");
   spec.resume = a.resume;
+  spec.memory_limit = a.memory_limit;
+  const MemoryLimit limit = resolve_memory_limit(a.memory_limit);  // validates the option first
 
   spec.mesh = load_tet_mesh(a.mesh);
   spec.norm = normalize_mesh(spec.mesh);
   reorder_for_locality(spec.mesh);
+  // The memory check comes before the probe below allocates a solver: the snapshot count is
+  // bounded by the requested steps and times plus steps 0 and the last.
+  TetSurface surf = extract_surface(spec.mesh);
+  check_run_memory(estimate_run_memory(spec.mesh.num_nodes(), spec.mesh.num_tets(), surf.surface.num_vertices(),
+                                       surf.surface.num_faces(), a.snapshot_steps.size() + a.snapshot_t.size() + 2,
+                                       a.snapshot_nodes),
+                   limit, a.mesh);
   // dt depends on the configuration (and the mesh spacing when a is estimated): resolve it as
   // the run will, on the reference mesh (M_ab preserves volume, and a is a fixed config value
   // once estimated from the reference).
   {
-    Simulation probe(spec.mesh, spec.cfg);
+    Simulation probe(spec.mesh, std::move(surf), spec.cfg);
     spec.cfg = probe.config();  // a estimated from the reference mesh, fixed for the run
     const double dt = probe.dt();
     spec.steps = a.steps >= 0 ? a.steps : static_cast<long long>(std::ceil(a.t_end / dt - 1e-9));
@@ -115,6 +125,10 @@ void register_simulate(CLI::App& app) {
   sub->add_option("--config", args->config, "TOML run configuration (unknown keys are rejected)");
   sub->add_option("--set", args->sets,
                   "override one parameter, section.key=value (repeatable); keys: see docs/solver.md");
+  sub->add_option("--memory-limit", args->memory_limit,
+                  "memory the run may use (512M, 8G, ...; off: no check); default $CORTEXFOLD_MEMORY_LIMIT, else "
+                  "the available memory (MemAvailable, cgroup limit). The run is refused up front when its estimate "
+                  "exceeds it");
   sub->add_flag("--quiet", args->quiet, "no progress or log lines");
   sub->callback([args] {
     std::string cl = "cortexfold simulate " + args->mesh + " --out " + args->out;

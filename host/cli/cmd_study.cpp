@@ -1,4 +1,5 @@
-// `cortexfold study [CONFIG] [--out DIR] [--member K | --merge | --slurm] [--quiet] [--no-figures]`
+// `cortexfold study [CONFIG] [--out DIR] [--jobs J] [--member K | --merge | --slurm] [--memory-limit SIZE|off]
+//  [--quiet] [--no-figures]`
 // The perturbation study (host/study/study.hpp). With no CONFIG: the embedded default.
 #include <fmt/format.h>
 #include <unistd.h>
@@ -14,14 +15,15 @@
 
 #include "host/cli/commands.hpp"
 #include "host/core/error.hpp"
+#include "host/sim/run.hpp"
 #include "host/study/study.hpp"
 
 namespace cf::cli {
 namespace {
 
 struct StudyArgs {
-  std::string config, out;
-  int member = -1;
+  std::string config, out, memory_limit;
+  int member = -1, jobs = -1;
   bool merge = false, slurm = false, quiet = false, no_figures = false, print_default = false;
 };
 
@@ -39,10 +41,17 @@ void run(const StudyArgs& a) {
     return;
   }
   if ((a.member >= 0) + a.merge + a.slurm > 1) throw UsageError("--member, --merge and --slurm exclude each other");
+  if (!a.memory_limit.empty()) {
+    // Validated here; handed to every member run (and to member processes this one starts)
+    // as the environment variable run_simulation reads when no option is given.
+    parse_memory_limit(a.memory_limit, "--memory-limit");
+    ::setenv("CORTEXFOLD_MEMORY_LIMIT", a.memory_limit.c_str(), 1);
+  }
   StudyConfig cfg = load_study_config(a.config);
   if (!a.out.empty()) cfg.out_dir = a.out;
   StudyOptions o;
   o.member = a.member;
+  o.jobs = a.jobs;
   o.merge = a.merge;
   o.slurm = a.slurm;
   o.quiet = a.quiet;
@@ -80,8 +89,15 @@ void register_study(CLI::App& app) {
   sub->add_option("config", a->config, "study TOML (default: the embedded default study; see --print-default)");
   sub->add_option("--out", a->out, "output folder (overrides [study] out)");
   sub->add_option("--member", a->member, "run only member K's simulation (a Slurm array task)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--jobs", a->jobs,
+                  "members simulated at once, as processes ([parallel] jobs; 0: one per thread, each on one thread, "
+                  "capped by memory; 1: one after the other with every thread)")
+      ->check(CLI::NonNegativeNumber);
   sub->add_flag("--merge", a->merge, "only analyse the completed members and write the summary and figures");
   sub->add_flag("--slurm", a->slurm, "write a Slurm job array + dependent merge job into <out>/slurm/");
+  sub->add_option("--memory-limit", a->memory_limit,
+                  "memory one member's run may use (512M, 8G, ...; off: no check); default $CORTEXFOLD_MEMORY_LIMIT, "
+                  "else the available memory. The study is refused up front when a run's estimate exceeds it");
   sub->add_flag("--quiet", a->quiet, "no progress or log lines");
   sub->add_flag("--no-figures", a->no_figures, "skip scripts/plot_study.py");
   sub->add_flag("--print-default", a->print_default, "print the embedded default study config and exit");

@@ -24,6 +24,8 @@ void check_writable(const fs::path& path) {
   if (dir.empty()) dir = ".";
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) {
+    if (fs::exists(dir, ec))
+      throw IoError(path.string() + ": '" + dir.string() + "' is a file, not a folder; choose another output path");
     throw IoError(path.string() + ": output folder '" + dir.string() +
                   "' does not exist; create it or choose another --out");
   }

@@ -7,7 +7,10 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstdlib>
 #include <fmt/format.h>
+#include <fstream>
+#include <sstream>
 
 #include "host/analysis/convex_hull.hpp"
 #include "host/core/error.hpp"
@@ -46,6 +49,135 @@ fs::path default_checkpoint_path(const fs::path& out) {
   fs::path p = out;
   p += ".ckpt.h5";
   return p;
+}
+
+RunMemoryEstimate estimate_run_memory(index_t nodes, index_t tets, index_t surface_vertices, index_t surface_faces,
+                                      std::size_t num_snapshots, bool snapshot_nodes) {
+  // Byte counts of the containers named in run.hpp (doubles 8 B, index_t 4 B), in int64.
+  const size64_t N = nodes, T = tets, S = surface_vertices, F = surface_faces;
+  const size64_t tet_mesh = 28 * N + 24 * T + 12 * F;  // nodes, node ids | tets, tet ids, domains | file triangles
+  const size64_t tet_surface = 4 * N + 52 * S + 16 * F;  // node_to_surf | V, normals, surf_to_node | F, face_tet
+  const size64_t solver_mesh = 64 * N + 16 * T + 4 * S + 12 * F;  // x0, depth, gr, node_normal | tets | ...
+  RunMemoryEstimate e;
+  e.solver = estimate_solver_bytes(nodes, tets, surface_vertices);
+  e.host = 3 * tet_mesh + 2 * tet_surface + 8 * N + solver_mesh + std::max(24 * N, 16 * T);
+  e.snapshots = static_cast<size64_t>(num_snapshots) * (24 * S + (snapshot_nodes ? 24 * N : 0));
+  return e;
+}
+
+std::string format_bytes(size64_t b) {
+  const double x = static_cast<double>(b);
+  if (b >= (size64_t{1} << 30)) return fmt::format("{:.2f} GiB", x / static_cast<double>(size64_t{1} << 30));
+  if (b >= (size64_t{1} << 20)) return fmt::format("{:.1f} MiB", x / static_cast<double>(size64_t{1} << 20));
+  if (b >= (size64_t{1} << 10)) return fmt::format("{:.1f} KiB", x / 1024.0);
+  return fmt::format("{} B", b);
+}
+
+MemoryLimit parse_memory_limit(const std::string& text, const std::string& what) {
+  MemoryLimit m;
+  m.source = what;
+  if (text == "off") return m;  // enforce = false
+  const auto bad = [&] {
+    throw UsageError(what + " '" + text + "': expected a size such as 512M, 8G, 1.5T or 4096 (bytes), or off");
+  };
+  if (text.empty()) bad();
+  std::size_t pos = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &pos);
+  } catch (const std::exception&) {
+    bad();
+  }
+  double mult = 1;
+  std::string suffix = text.substr(pos);
+  if (suffix.size() == 2 && (suffix[1] == 'B' || suffix[1] == 'b')) suffix.pop_back();  // "512MB" = "512M"
+  if (suffix.empty()) mult = 1;
+  else if (suffix == "K" || suffix == "k") mult = 1024.0;
+  else if (suffix == "M" || suffix == "m") mult = 1024.0 * 1024;
+  else if (suffix == "G" || suffix == "g") mult = 1024.0 * 1024 * 1024;
+  else if (suffix == "T" || suffix == "t") mult = 1024.0 * 1024 * 1024 * 1024;
+  else bad();
+  if (!(std::isfinite(v) && v > 0) || v * mult > 9.0e18) bad();
+  m.bytes = static_cast<size64_t>(v * mult);
+  m.enforce = true;
+  return m;
+}
+
+size64_t read_mem_available(const std::string& meminfo_path) {
+  std::ifstream is(meminfo_path);
+  std::string line;
+  while (std::getline(is, line)) {
+    if (line.rfind("MemAvailable:", 0) != 0) continue;
+    std::istringstream ls(line.substr(13));
+    long long kb = -1;
+    std::string unit;
+    ls >> kb >> unit;
+    if (!ls.fail() && kb >= 0 && unit == "kB") return static_cast<size64_t>(kb) * 1024;
+    return 0;
+  }
+  return 0;
+}
+
+namespace {
+
+// Free room of this process's cgroup (v2: memory.max - memory.current), 0 when unlimited or
+// unknown. Containers and Slurm jobs limit memory this way while /proc/meminfo shows the host.
+size64_t cgroup_room() {
+  std::ifstream cg("/proc/self/cgroup");
+  std::string line, rel;
+  while (std::getline(cg, line))
+    if (line.rfind("0::", 0) == 0) rel = line.substr(3);
+  if (rel.empty()) return 0;
+  const std::string dir = "/sys/fs/cgroup" + (rel == "/" ? std::string() : rel);
+  std::ifstream mx(dir + "/memory.max"), cur(dir + "/memory.current");
+  std::string max_s;
+  long long used = -1;
+  if (!(mx >> max_s) || max_s == "max" || !(cur >> used) || used < 0) return 0;
+  long long lim = 0;
+  try {
+    lim = std::stoll(max_s);
+  } catch (const std::exception&) {
+    return 0;
+  }
+  return lim > used ? static_cast<size64_t>(lim - used) : 1;
+}
+
+}  // namespace
+
+MemoryLimit resolve_memory_limit(const std::string& option) {
+  if (!option.empty()) return parse_memory_limit(option, "--memory-limit");
+  if (const char* env = std::getenv("CORTEXFOLD_MEMORY_LIMIT"); env && *env)
+    return parse_memory_limit(env, "CORTEXFOLD_MEMORY_LIMIT");
+  MemoryLimit m;
+  const size64_t avail = read_mem_available();
+  const size64_t room = cgroup_room();
+  if (avail > 0) {
+    m.bytes = avail;
+    m.source = "MemAvailable in /proc/meminfo";
+  }
+  if (room > 0 && (m.bytes == 0 || room < m.bytes)) {
+    m.bytes = room;
+    m.source = "the cgroup's memory.max - memory.current";
+  }
+  m.enforce = m.bytes > 0;
+  return m;
+}
+
+std::string describe_run_memory(const RunMemoryEstimate& est, std::size_t num_snapshots, const MemoryLimit& limit) {
+  return fmt::format("estimated memory {} (solver {}, mesh and setup {}, {} snapshots {}); {}", format_bytes(est.total()),
+                     format_bytes(est.solver), format_bytes(est.host), num_snapshots, format_bytes(est.snapshots),
+                     limit.enforce ? fmt::format("limit {} ({})", format_bytes(limit.bytes), limit.source)
+                                   : std::string("no memory limit checked"));
+}
+
+void check_run_memory(const RunMemoryEstimate& est, const MemoryLimit& limit, const std::string& what) {
+  if (!limit.enforce || est.total() <= limit.bytes) return;
+  throw DataError("memory",
+                  fmt::format("{}: the run needs about {} (solver {}, mesh and setup {}, snapshots {}) but {} allows {}; "
+                              "use a coarser mesh, fewer snapshots (or no --snapshot-nodes), a machine with more "
+                              "memory, or override the check with --memory-limit SIZE|off (or CORTEXFOLD_MEMORY_LIMIT)",
+                              what, format_bytes(est.total()), format_bytes(est.solver), format_bytes(est.host),
+                              format_bytes(est.snapshots), limit.source, format_bytes(limit.bytes)));
 }
 
 namespace {
@@ -109,8 +241,16 @@ RunSummary run_simulation(const RunSpec& spec) {
   const Eigen::Matrix3d M = perturbation_matrix(spec.perturb_a, spec.perturb_b);
   for (Eigen::Index i = 0; i < mesh.nodes.rows(); ++i) mesh.nodes.row(i) = (M * mesh.nodes.row(i).transpose()).transpose();
   TetSurface surf = extract_surface(mesh);
-  Simulation sim(mesh, surf, spec.cfg);
   const std::vector<long long> snap_steps = resolve_snapshot_steps(spec.snapshot_steps, spec.steps);
+  // Estimated and checked before the solver state is allocated.
+  {
+    const RunMemoryEstimate mem = estimate_run_memory(mesh.num_nodes(), mesh.num_tets(), surf.surface.num_vertices(),
+                                                      surf.surface.num_faces(), snap_steps.size(), spec.snapshot_nodes);
+    const MemoryLimit lim = resolve_memory_limit(spec.memory_limit);
+    if (!spec.quiet) spdlog::info("{}: {}", spec.label, describe_run_memory(mem, snap_steps.size(), lim));
+    check_run_memory(mem, lim, mesh.source.empty() ? spec.label : mesh.source);
+  }
+  Simulation sim(mesh, surf, spec.cfg);
 
   std::vector<h5::SnapshotRecord> snaps;
   RunSummary summary;

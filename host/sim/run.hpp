@@ -11,6 +11,7 @@
 //                result is committed. Resuming from it reproduces the uninterrupted run bit for
 //                bit (the solver state is (x, v, t) plus deterministic functions of the mesh).
 #include <Eigen/Core>
+#include <cstddef>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -42,7 +43,55 @@ struct RunSpec {
   bool quiet = false;
   std::string command_line;
   std::string label = "simulate";       ///< progress-line prefix
+  /// Memory the run may use (parse_memory_limit syntax: "512M", "8G", "off"); "" = the
+  /// CORTEXFOLD_MEMORY_LIMIT environment variable, else the machine's available memory.
+  std::string memory_limit;
 };
+
+// ---- Memory estimate (checked before anything large is allocated) ----
+
+/// Peak memory of one run in bytes, from the sizes alone. Components (N nodes, T tets, S
+/// surface vertices, F surface faces; sizes of the containers in host/mesh, host/sim and
+/// kernels/solver.hpp):
+///   solver     estimate_solver_bytes(N, T, S): element, node and contact state of the kernel
+///   host       3 TetMesh copies (the reference, the perturbed copy, Simulation's own) at
+///              28 N + 24 T + 12 F each; 2 TetSurface copies at 4 N + 52 S + 16 F; depth 8 N;
+///              the SolverMesh handed to the solver's constructor (64 N + 16 T + 4 S + 12 F,
+///              alive while the solver state is built); the largest output buffer
+///              max(24 N, 16 T) while the result is written
+///   snapshots  the snapshot records held until the result is written: per snapshot 24 S
+///              (surface positions), plus 24 N with snapshot_nodes
+/// Not included: the executable and its libraries, OpenMP thread stacks, HDF5's caches, and
+/// the study's spectral analysis (run after the simulations, on surfaces of S vertices).
+struct RunMemoryEstimate {
+  size64_t solver = 0, host = 0, snapshots = 0;
+  size64_t total() const { return solver + host + snapshots; }
+};
+RunMemoryEstimate estimate_run_memory(index_t nodes, index_t tets, index_t surface_vertices, index_t surface_faces,
+                                      std::size_t num_snapshots, bool snapshot_nodes);
+
+/// The memory a run may use. bytes <= 0 with enforce = false: no check ("off", or unknown).
+struct MemoryLimit {
+  size64_t bytes = 0;
+  bool enforce = false;
+  std::string source;  ///< where it came from, for messages ("MemAvailable in /proc/meminfo")
+};
+/// "off" (no check), or a size: a number of bytes with an optional binary suffix K, M, G, T
+/// (KiB ... TiB; "1.5G", "512M", "4096"). UsageError naming `what` otherwise.
+MemoryLimit parse_memory_limit(const std::string& text, const std::string& what);
+/// `option` when not empty, else $CORTEXFOLD_MEMORY_LIMIT when set, else the available
+/// memory: MemAvailable of /proc/meminfo, lowered to the free room of this process's cgroup
+/// (cgroup v2 memory.max - memory.current) when that is smaller. Unknown: not enforced.
+MemoryLimit resolve_memory_limit(const std::string& option);
+/// MemAvailable of a meminfo-format file in bytes; 0 when the file or the line is missing.
+size64_t read_mem_available(const std::string& meminfo_path = "/proc/meminfo");
+/// "1.23 GiB", "456 MiB", "789 KiB", "12 B".
+std::string format_bytes(size64_t bytes);
+/// One line: "estimated memory 1.2 GiB (solver ..., mesh and setup ..., N snapshots ...); limit ...".
+std::string describe_run_memory(const RunMemoryEstimate& est, std::size_t num_snapshots, const MemoryLimit& limit);
+/// Throws DataError (kind "memory") when the limit is enforced and est.total() exceeds it; the
+/// message names `what` (the mesh), the estimate, the limit and how to change them.
+void check_run_memory(const RunMemoryEstimate& est, const MemoryLimit& limit, const std::string& what);
 
 /// M_ab = diag(a, b, 1/(ab)); UsageError unless a, b > 0 and finite.
 Eigen::Matrix3d perturbation_matrix(double a, double b);

@@ -4,6 +4,9 @@
 #include <fmt/format.h>
 
 #include <charconv>
+#include <cstdint>
+#include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -25,16 +28,17 @@ struct Entry {
   // strings: get/set through these
   std::function<std::string(const SimConfig&)> get_str;
   std::function<bool(SimConfig&, const std::string&)> set_str;
+  const char* allowed = "";  // strings: the accepted values, for messages
 };
 
 const std::vector<Entry>& table() {
   static const std::vector<Entry> t = [] {
     std::vector<Entry> v;
     auto R = [&](const char* s, const char* k, std::function<real_t*(SimConfig&)> f) {
-      v.push_back({s, k, Kind::Real, [f](SimConfig& c) -> void* { return f(c); }, nullptr, nullptr});
+      v.push_back({s, k, Kind::Real, [f](SimConfig& c) -> void* { return f(c); }, nullptr, nullptr, ""});
     };
     auto B = [&](const char* s, const char* k, std::function<bool*(SimConfig&)> f) {
-      v.push_back({s, k, Kind::Bool, [f](SimConfig& c) -> void* { return f(c); }, nullptr, nullptr});
+      v.push_back({s, k, Kind::Bool, [f](SimConfig& c) -> void* { return f(c); }, nullptr, nullptr, ""});
     };
     R("mechanics", "mu_gray", [](SimConfig& c) { return &c.solver.mu_gray; });
     R("mechanics", "mu_white", [](SimConfig& c) { return &c.solver.mu_white; });
@@ -58,7 +62,7 @@ const std::vector<Entry>& table() {
                    else if (s == "isotropic") c.solver.growth_mode = GrowthMode::Isotropic;
                    else return false;
                    return true;
-                 }});
+                 }, "tangential, isotropic"});
     B("core", "enabled", [](SimConfig& c) { return &c.core.enabled; });
     R("core", "cx", [](SimConfig& c) { return &c.core.cx; });
     R("core", "sx", [](SimConfig& c) { return &c.core.sx; });
@@ -76,9 +80,10 @@ const std::vector<Entry>& table() {
     R("contact", "y_mid", [](SimConfig& c) { return &c.solver.contact.y_mid; });
     v.push_back({"solver", "scatter", Kind::String, nullptr,
                  [](const SimConfig& c) { return std::string(scatter_variant_name(c.solver.scatter)); },
-                 [](SimConfig& c, const std::string& s) { return parse_scatter_variant(s, &c.solver.scatter); }});
+                 [](SimConfig& c, const std::string& s) { return parse_scatter_variant(s, &c.solver.scatter); },
+                 "block, element, atomic, thread-buffers, serial"});
     v.push_back({"solver", "block_size", Kind::Int, [](SimConfig& c) -> void* { return &c.solver.block_size; }, nullptr,
-                 nullptr});
+                 nullptr, ""});
     B("solver", "exact_depth", [](SimConfig& c) { return &c.exact_depth; });
     R("solver", "runaway_cells_per_step", [](SimConfig& c) { return &c.runaway_cells_per_step; });
     B("solver", "allow_avx512", [](SimConfig& c) { return &c.solver.allow_avx512; });
@@ -105,6 +110,8 @@ std::string known_keys_hint(const std::string& section) {
 
 void validate(const SimConfig& c, const std::string& source) {
   auto bad = [&](const std::string& what) { throw UsageError(source + ": " + what); };
+  if (!(c.solver.mu_gray > 0)) bad("mechanics.mu_gray must be > 0");
+  if (!(c.solver.mu_white > 0)) bad("mechanics.mu_white must be > 0");
   if (!(c.solver.rho > 0)) bad("mechanics.rho must be > 0");
   if (!(c.solver.law.K > 0)) bad("mechanics.K must be > 0");
   if (!(c.solver.law.eps > 0 && c.solver.law.eps < 1)) bad("mechanics.eps must be in (0, 1)");
@@ -116,6 +123,8 @@ void validate(const SimConfig& c, const std::string& source) {
   if (!(c.core.r_out > c.core.r_in)) bad("core.r_out must be > core.r_in");
   if (!(c.solver.contact.hs_factor > c.solver.contact.hc_factor && c.solver.contact.hc_factor > 0))
     bad("contact.hs_factor must be > contact.hc_factor > 0");
+  if (c.solver.contact.kc_factor < 0) bad("contact.kc_factor must be >= 0");
+  if (!(c.runaway_cells_per_step > 0)) bad("solver.runaway_cells_per_step must be > 0");
   if (c.solver.block_size <= 0) bad("solver.block_size must be > 0");
 }
 
@@ -146,7 +155,13 @@ void apply_toml_table(const toml::table& root, const std::string& source, SimCon
     const toml::table* tab = node.as_table();
     bool known = false;
     for (const auto& e : table()) known |= e.section == section;
-    if (!known || !tab)
+    if (known && !tab)
+      throw UsageError(fmt::format("{}:{}: '{}' must be a section [{}] with key = value lines under it", source, sline,
+                                   section, section));
+    if (!tab)
+      throw UsageError(fmt::format("{}:{}: key '{}' is outside any [section]; put it under its section (sections: {})",
+                                   source, sline, section, known_keys_hint("")));
+    if (!known)
       throw UsageError(fmt::format("{}:{}: unknown section '{}' (known: {})", source, sline, section,
                                    known_keys_hint("")));
     for (const auto& [kk, val] : *tab) {
@@ -161,20 +176,21 @@ void apply_toml_table(const toml::table& root, const std::string& source, SimCon
       };
       switch (e->kind) {
         case Kind::Real:
-          if (auto d = val.value<double>()) *static_cast<real_t*>(e->field(cfg)) = *d;
-          else type_error("a number");
+          if (auto d = val.value<double>(); d && std::isfinite(*d)) *static_cast<real_t*>(e->field(cfg)) = *d;
+          else type_error(d ? "a finite number" : "a number");
           break;
         case Kind::Bool:
           if (auto b = val.as_boolean()) *static_cast<bool*>(e->field(cfg)) = b->get();
           else type_error("true or false");
           break;
         case Kind::Int:
-          if (auto i = val.as_integer()) *static_cast<index_t*>(e->field(cfg)) = static_cast<index_t>(i->get());
-          else type_error("an integer");
+          if (auto i = val.as_integer(); i && i->get() >= INT32_MIN && i->get() <= INT32_MAX)
+            *static_cast<index_t*>(e->field(cfg)) = static_cast<index_t>(i->get());
+          else type_error(i ? "an integer in the 32-bit range" : "an integer");
           break;
         case Kind::String:
           if (auto s = val.as_string()) {
-            if (!e->set_str(cfg, s->get())) type_error(("one of the documented values, not '" + s->get() + "'").c_str());
+            if (!e->set_str(cfg, s->get())) type_error(("one of " + std::string(e->allowed) + ", not '" + s->get() + "'").c_str());
           } else {
             type_error("a string");
           }
@@ -186,6 +202,8 @@ void apply_toml_table(const toml::table& root, const std::string& source, SimCon
 }
 
 std::string apply_toml_config(const std::string& path, SimConfig& cfg) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw IoError("config file " + path + " is a folder, expected a TOML file");
   std::ifstream in(path);
   if (!in) throw IoError("cannot read config file " + path);
   std::stringstream ss;
@@ -209,6 +227,7 @@ void apply_config_assignment(const std::string& a, SimConfig& cfg) {
       double d = 0;
       auto r = std::from_chars(value.data(), value.data() + value.size(), d);
       if (r.ec != std::errc() || r.ptr != value.data() + value.size()) bad("a number");
+      if (!std::isfinite(d)) bad("a finite number");
       *static_cast<real_t*>(e->field(cfg)) = d;
       break;
     }
@@ -225,7 +244,7 @@ void apply_config_assignment(const std::string& a, SimConfig& cfg) {
       break;
     }
     case Kind::String:
-      if (!e->set_str(cfg, value)) bad("one of the documented values");
+      if (!e->set_str(cfg, value)) bad(("one of " + std::string(e->allowed)).c_str());
       break;
   }
   validate(cfg, "--set " + a);

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 #include <nanoflann.hpp>
+#include <mutex>
+#include <set>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -130,10 +132,27 @@ SolverMesh build_solver_mesh(const TetMesh& mesh, const TetSurface& surf, SimCon
   }
   inf.y_mid = cfg.solver.contact.y_mid;
   const real_t H0 = cfg.solver.growth.H(0.0);
-  inf.cortex_unresolved = H0 < 2 * cfg.solver.a;
+  // Folds need the cortex resolved by about 1.5 surface elements across H (wavelength 4-6 H):
+  // the embedded default mesh (edges 0.028 = H/1.5, a = 0.0224) folds to GI 1.56 by t = 0.49.
+  inf.cortex_unresolved = H0 < 1.5 * cfg.solver.a;
   if (info) *info = inf;
   return m;
 }
+
+namespace {
+// Setup warnings are about the mesh and the configuration, which the set-up probe, every
+// member of an in-process study and the run itself share: each distinct message is logged once
+// per process.
+void warn_once(const std::string& msg) {
+  static std::mutex m;
+  static std::set<std::string> seen;
+  {
+    const std::lock_guard<std::mutex> lock(m);
+    if (!seen.insert(msg).second) return;
+  }
+  spdlog::warn("{}", msg);
+}
+}  // namespace
 
 SolverMesh Simulation::make_solver_mesh() {
   SolverMesh m = build_solver_mesh(mesh_, surf_, cfg_, &info_);
@@ -151,15 +170,17 @@ Simulation::Simulation(const TetMesh& mesh, TetSurface surf, const SimConfig& cf
     const index_t tid = info_.stable.tet >= 0 && static_cast<size_t>(info_.stable.tet) < mesh_.tet_input_id.size()
                             ? mesh_.tet_input_id[static_cast<size_t>(info_.stable.tet)]
                             : info_.stable.tet;
-    spdlog::warn(
+    warn_once(fmt::format(
         "{}: dt = {:.4g} exceeds the stable step {:.4g} of the worst element (input tet {}, altitude {:.3g} vs "
         "a = {:.3g}); expect a blow-up near it: lower dt_factor (now {}) or improve the mesh",
         mesh_.source, solver_.dt(), info_.stable.dt_cfl, tid, info_.stable.min_altitude, cfg_.solver.a,
-        cfg_.solver.dt_factor);
+        cfg_.solver.dt_factor));
   }
   if (info_.cortex_unresolved)
-    spdlog::warn("{}: H(0) = {:.3g} is thinner than two element layers (2 a = {:.3g}); the cortex is not resolved",
-                 mesh_.source, cfg_.solver.growth.H(0.0), 2 * cfg_.solver.a);
+    warn_once(fmt::format("{}: H(0) = {:.3g} spans fewer than 1.5 element layers (1.5 a = {:.3g}); the cortex is "
+                          "not resolved and folds will be few and coarse: refine the mesh near the surface "
+                          "(cortexfold mesh)",
+                          mesh_.source, cfg_.solver.growth.H(0.0), 1.5 * cfg_.solver.a));
 }
 
 void Simulation::check_step_or_throw() const {

@@ -51,7 +51,7 @@ struct SimSetupInfo {
   index_t core_nodes = 0;        ///< nodes with gr == 0
   StableStepReport stable{};     ///< stable step from element altitudes
   bool dt_above_stable = false;  ///< dt > stable.dt_cfl (warned)
-  bool cortex_unresolved = false;  ///< H(0) < 2 a (warned)
+  bool cortex_unresolved = false;  ///< H(0) < 1.5 a (warned)
 };
 
 /// Builds the kernel input from the mesh and its extracted surface.

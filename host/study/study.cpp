@@ -1,13 +1,18 @@
 #include "host/study/study.hpp"
 
+#include <fcntl.h>
 #include <omp.h>
 #include <signal.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fmt/format.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -18,6 +23,7 @@
 #include "host/core/atomic_file.hpp"
 #include "host/core/error.hpp"
 #include "host/core/progress.hpp"
+#include "host/core/signals.hpp"
 #include "host/core/toml_reader.hpp"
 #include "host/io/mesh_io.hpp"
 #include "host/mesh/reorder.hpp"
@@ -25,6 +31,7 @@
 #include "host/output/schema.hpp"
 #include "host/sim/run.hpp"
 #include "host/sim/simulation.hpp"
+#include "host/study/local_jobs.hpp"
 #include "host/study/slurm.hpp"
 
 namespace cf {
@@ -113,6 +120,14 @@ struct Prepared {
   std::vector<long long> snapshot_steps;  ///< resolved, includes 0 and steps
 };
 
+// create_directories, with the failure (a path under a file, a read-only or full disk) as an
+// IoError naming the folder instead of an uncaught std::filesystem::filesystem_error.
+void make_output_dirs(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw IoError(dir.string() + ": cannot create the output folder (" + ec.message() + "); choose another --out");
+}
+
 // Temporary files ("<name>.tmp-<pid>", host/core/atomic_file.hpp) left by a process that was
 // killed: never read as results; removed when their writer is gone so reruns do not pile them up.
 void remove_stale_temporaries(const fs::path& dir) {
@@ -130,7 +145,7 @@ void remove_stale_temporaries(const fs::path& dir) {
 
 Prepared prepare(const StudyConfig& cfg, bool quiet) {
   Prepared p;
-  fs::create_directories(cfg.out_dir / "members");
+  make_output_dirs(cfg.out_dir / "members");
   remove_stale_temporaries(cfg.out_dir);
   remove_stale_temporaries(cfg.out_dir / "members");
   std::string mesh_path = cfg.mesh_path;
@@ -147,7 +162,14 @@ Prepared prepare(const StudyConfig& cfg, bool quiet) {
   p.mesh = load_tet_mesh(mesh_path);
   p.norm = normalize_mesh(p.mesh);
   reorder_for_locality(p.mesh);
-  Simulation probe(p.mesh, cfg.sim);
+  // Refused before the probe allocates a solver (host/sim/run.hpp; the limit comes from
+  // --memory-limit via CORTEXFOLD_MEMORY_LIMIT, else the available memory).
+  TetSurface surf = extract_surface(p.mesh);
+  check_run_memory(estimate_run_memory(p.mesh.num_nodes(), p.mesh.num_tets(), surf.surface.num_vertices(),
+                                       surf.surface.num_faces(), cfg.snapshot_steps.size() + cfg.snapshot_t.size() + 2,
+                                       false),
+                   resolve_memory_limit(""), mesh_path);
+  Simulation probe(p.mesh, std::move(surf), cfg.sim);
   p.sim = probe.config();
   p.dt = probe.dt();
   std::vector<long long> req = cfg.snapshot_steps;
@@ -174,8 +196,35 @@ bool is_complete(const fs::path& p) {
   }
 }
 
+// An exclusive lock on <member>.h5.lock for as long as this process runs the member: a rerun
+// started while a killed study's member processes are still writing their final checkpoints
+// (or two Slurm tasks given the same index) waits instead of running the member twice. flock
+// locks are released by the kernel when the holder dies, so a crash never leaves one behind.
+class MemberLock {
+ public:
+  MemberLock(const fs::path& path, const std::string& label, bool quiet) {
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw IoError(path.string() + ": cannot create the member lock file (" + std::strerror(errno) + ")");
+    if (::flock(fd_, LOCK_EX | LOCK_NB) == 0) return;
+    if (!quiet) spdlog::info("{}: another process is running this member; waiting for it", label);
+    while (::flock(fd_, LOCK_EX) != 0) {
+      if (errno != EINTR) throw IoError(path.string() + ": cannot lock (" + std::strerror(errno) + ")");
+      if (stop_requested()) throw Interrupted(label + ": stopped while waiting for the member lock", stop_requested());
+    }
+  }
+  ~MemberLock() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  MemberLock(const MemberLock&) = delete;
+  MemberLock& operator=(const MemberLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 void run_member(const StudyConfig& cfg, const Prepared& p, const Member& m, const StudyOptions& opt) {
   const fs::path out = member_result(cfg, m);
+  const MemberLock lock(fs::path(out.string() + ".lock"), fmt::format("member {} {}", m.index, m.name()), opt.quiet);
   if (is_complete(out)) {
     if (!opt.quiet) spdlog::info("study: member {} ({}) is complete, skipped", m.index, m.name());
     return;
@@ -481,16 +530,32 @@ StudyConfig parse_study_config(const std::string& text, const std::string& sourc
     c.generate = e;
   }
   mesh.finish();
+  if (!c.mesh_path.empty()) c.mesh_path_where = mesh.where("path");  // checked by run_study
   if (c.mesh_path.empty() && !c.generate) throw UsageError(source + ": [mesh] needs path = \"...\" or [mesh.generate]");
   StrictTable grid = top.sub("grid");
   c.grid.a = read_axis(grid, "a");
   c.grid.b = read_axis(grid, "b");
   grid.finish();
-  c.grid.reference_index();  // the grid must hold (1, 1)
+  try {
+    c.grid.reference_index();  // the grid must hold (1, 1)
+  } catch (const UsageError& e) {
+    auto has_one = [](const AxisRange& r) {
+      return std::any_of(r.values.begin(), r.values.end(), [](double v) { return std::abs(v - 1) < 1e-12; });
+    };
+    const std::string axis = has_one(c.grid.a) ? "b" : "a";
+    throw UsageError(grid.where(grid.has(axis + "_values") ? axis + "_values" : axis) + ": " + e.what());
+  }
   StrictTable sn = top.sub("snapshots");
   sn.get("steps", c.snapshot_steps, [](long long s) { return s >= 0 ? "" : "must be >= 0"; });
   sn.get("t", c.snapshot_t, [](double t) { return t >= 0 && std::isfinite(t) ? "" : "must be >= 0"; });
   sn.finish();
+  if (!c.snapshot_steps.empty() || !c.snapshot_t.empty()) {
+    const bool after_zero = std::any_of(c.snapshot_steps.begin(), c.snapshot_steps.end(), [](long long s) { return s > 0; }) ||
+                            std::any_of(c.snapshot_t.begin(), c.snapshot_t.end(), [](double t) { return t > 0; });
+    if (!after_zero)
+      throw UsageError(sn.where(c.snapshot_steps.empty() ? "t" : "steps") +
+                       ": the last snapshot must be after step 0 (the run ends at the last snapshot)");
+  }
   if (c.snapshot_steps.empty() && c.snapshot_t.empty()) c.snapshot_steps = {500, 9000, 22000};  // the paper
   StrictTable an = top.sub("analysis");
   std::vector<std::string> tex;
@@ -499,7 +564,8 @@ StudyConfig parse_study_config(const std::string& text, const std::string& sourc
     c.textures.clear();
     for (const auto& t : tex) c.textures.push_back(parse_texture(t, an.where("textures")));
   }
-  an.get("smooth_time", c.compare.smooth_time);
+  an.get("smooth_time", c.compare.smooth_time,
+         [](double t) { return std::isfinite(t) ? "" : "must be a finite number (< 0: the default)"; });
   an.get("smooth_steps", c.compare.smooth_steps, [](long long n) { return n >= 0 ? "" : "must be >= 0"; });
   an.get("eigenpairs", c.compare.eigen.num_pairs, [](long long n) { return n >= 8 ? "" : "must be >= 8"; });
   std::string mass = "consistent";
@@ -510,6 +576,7 @@ StudyConfig parse_study_config(const std::string& text, const std::string& sourc
   StrictTable par = top.sub("parallel");
   par.get("checkpoint_every", c.checkpoint_every, [](long long n) { return n >= 0 ? "" : "must be >= 0"; });
   par.get("checkpoint_seconds", c.checkpoint_seconds, [](double s) { return s >= 0 ? "" : "must be >= 0"; });
+  par.get("jobs", c.jobs, [](long long n) { return n >= 0 ? "" : "must be >= 0 (0: one per thread)"; });
   par.finish();
   // The model's sections go to the simulation's own strict parser; top.finish() is not called
   // because those keys are read there (every study section above was finished).
@@ -519,6 +586,8 @@ StudyConfig parse_study_config(const std::string& text, const std::string& sourc
 
 StudyConfig load_study_config(const std::string& path) {
   if (path.empty()) return parse_study_config(default_study_toml(), "<embedded default study>", fs::current_path());
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw IoError(path + ": is a folder, expected a study TOML file");
   std::ifstream is(path, std::ios::binary);
   if (!is) throw IoError(path + ": cannot read the study configuration");
   std::stringstream ss;
@@ -526,10 +595,45 @@ StudyConfig load_study_config(const std::string& path) {
   return parse_study_config(ss.str(), path, fs::absolute(path).parent_path());
 }
 
+// How many members run at once (StudyConfig::jobs): 1 under MPI, for --member, without the
+// executable's path, or with one thread; otherwise the request, or auto = one per thread capped
+// by the memory limit (each child is one member run: host/sim/run.hpp's estimate).
+void resolve_jobs(const StudyConfig& cfg, const StudyOptions& opt, const Prepared& p, int pending,
+                  MemberProcessSpec& spec) {
+  spec.jobs = 1;
+  const int threads = omp_get_max_threads();
+  const long long requested = opt.jobs >= 0 ? opt.jobs : cfg.jobs;
+  if (opt.mpi_size > 1 || opt.member >= 0 || opt.binary.empty() || pending < 2 || requested == 1) return;
+  long long j = requested > 0 ? requested : threads;
+  if (requested == 0) {
+    const TetSurface surf = extract_surface(p.mesh);
+    const size64_t per_member =
+        estimate_run_memory(p.mesh.num_nodes(), p.mesh.num_tets(), surf.surface.num_vertices(),
+                            surf.surface.num_faces(), p.snapshot_steps.size(), false)
+            .total();
+    const MemoryLimit limit = resolve_memory_limit("");
+    if (limit.enforce && per_member > 0) j = std::min<long long>(j, std::max<long long>(1, limit.bytes / per_member));
+  }
+  j = std::min<long long>(j, pending);
+  if (j < 2) return;
+  spec.jobs = static_cast<int>(j);
+  spec.threads_per_job = std::max(1, threads / spec.jobs);
+  spec.binary = opt.binary;
+  spec.quiet = opt.quiet;
+  spec.base_args = {"study"};
+  if (!opt.config_path.empty()) spec.base_args.push_back(opt.config_path);
+  spec.base_args.insert(spec.base_args.end(), {"--out", fs::absolute(cfg.out_dir).string(), "--quiet", "--no-figures"});
+}
+
 fs::path run_study(const StudyConfig& cfg, const StudyOptions& opt) {
   const std::vector<Member> members = cfg.grid.members();
   const Member ref = members[static_cast<size_t>(cfg.grid.reference_index())];
-  fs::create_directories(cfg.out_dir);
+  // Before anything is created: a config naming a missing mesh is a usage error (every mode
+  // needs the mesh). Not in parse_study_config, so configs can be read where the mesh is not.
+  if (!cfg.mesh_path.empty() && !fs::is_regular_file(cfg.mesh_path))
+    throw UsageError((cfg.mesh_path_where.empty() ? cfg.source + ": mesh.path" : cfg.mesh_path_where) +
+                     ": no mesh file at " + cfg.mesh_path + " (relative paths are relative to the config file's folder)");
+  make_output_dirs(cfg.out_dir);
   check_writable(cfg.out_dir / "summary.h5");
   if (opt.slurm) {
     // The reference mesh is generated here, once, so the array tasks do not all generate it.
@@ -555,9 +659,27 @@ fs::path run_study(const StudyConfig& cfg, const StudyOptions& opt) {
   if (!opt.merge) {
     Progress prog("study", static_cast<long long>(members.size()), "members", opt.quiet, 0.0);
     long long done = 0;
-    for (const Member& m : members) {
-      if (m.index % opt.mpi_size == opt.mpi_rank) run_member(cfg, p, m, opt);
-      prog.update(++done, m.name());
+    MemberProcessSpec jobs;
+    std::vector<const Member*> pending;
+    for (const Member& m : members)
+      if (!is_complete(member_result(cfg, m))) pending.push_back(&m);
+    resolve_jobs(cfg, opt, p, static_cast<int>(pending.size()), jobs);
+    if (jobs.jobs > 1) {
+      done = static_cast<long long>(members.size() - pending.size());
+      prog.update(done, "");
+      if (!opt.quiet)
+        spdlog::info("study: {} members to run, {} at a time as processes of {} thread(s) each", pending.size(),
+                     jobs.jobs, jobs.threads_per_job);
+      for (const Member* m : pending) {
+        jobs.members.push_back(m->index);
+        jobs.names.push_back(m->name());
+      }
+      run_member_processes(jobs, [&](int k) { prog.update(++done, members[static_cast<size_t>(k)].name()); });
+    } else {
+      for (const Member& m : members) {
+        if (m.index % opt.mpi_size == opt.mpi_rank) run_member(cfg, p, m, opt);
+        prog.update(++done, m.name());
+      }
     }
     prog.finish();
     if (opt.barrier) opt.barrier();

@@ -34,6 +34,7 @@ struct StudyConfig {
   std::string toml_text;                      ///< the configuration as given
   // [mesh]
   std::string mesh_path;                  ///< relative paths are relative to the config file
+  std::string mesh_path_where;            ///< "file:line: mesh.path" for messages (added: config hardening)
   std::optional<EllipsoidSpec> generate;  ///< when no path: generated once
   // [grid]
   StudyGrid grid;
@@ -46,6 +47,10 @@ struct StudyConfig {
   // [parallel]
   long long checkpoint_every = 0;
   double checkpoint_seconds = 120;
+  /// Members simulated at the same time as child processes (host/study/local_jobs.hpp);
+  /// 0 = auto: one per OpenMP thread, each on one thread, capped by the memory limit and the
+  /// number of members still to run; 1 = one after the other with every thread.
+  long long jobs = 0;
   // model
   SimConfig sim;
   bool render = true;  ///< store the surfaces and eigenfunctions the figures need
@@ -65,6 +70,7 @@ struct StudyOptions {
   bool slurm = false;   ///< only write the Slurm scripts
   bool quiet = false;
   bool figures = true;
+  int jobs = -1;        ///< >= 0 overrides [parallel] jobs (needs `binary`; MPI ranks ignore it)
   int mpi_rank = 0, mpi_size = 1;  ///< members are shared round-robin among ranks
   std::function<void()> barrier;   ///< called after the simulations (MPI: every rank waits)
   std::string binary;   ///< absolute path of this executable (Slurm scripts)

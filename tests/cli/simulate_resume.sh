@@ -21,6 +21,13 @@ expect_exit 2 "bad perturbation" -- "$CF" simulate "$MESH" --out "$SCRATCH/x.h5"
 expect_exit 2 "unknown config key" -- "$CF" simulate "$MESH" --out "$SCRATCH/x.h5" --steps 10 --set model.no_such_key=1
 expect_exit 1 "unwritable output" -- "$CF" simulate "$MESH" --out "$SCRATCH/no/such/dir/x.h5" --steps 10
 
+# A time step too large for the mesh: warned up front naming the worst element, then the run
+# stops at the blow-up (exit 1) naming the step, the node and dt_factor; no result file.
+expect_exit 1 "time step too large" -- "$CF" simulate "$MESH" --out "$SCRATCH/dt.h5" --steps 400 --set mechanics.dt_factor=3
+expect_out "exceeds the stable step" "dt warning names the worst element"
+expect_out "lower dt_factor" "blow-up says what to change"
+[ -e "$SCRATCH/dt.h5" ] && { echo "FAIL: a blown-up run left $SCRATCH/dt.h5"; fail=1; }
+
 # SIGKILL at several points, resume until done.
 for delay in 0.3 0.7 1.2; do
   out="$SCRATCH/kill_$delay.h5"

@@ -10,7 +10,7 @@ $PY -c "import h5py, matplotlib" 2>/dev/null || { echo "SKIP: /usr/bin/python3 l
 cd "$SCRATCH"
 CMP=(--group /corr --group /corr_reverse --group /frob --group /gi --group /status --group /selection --group /grid --group /steps)
 
-expect_exit 0 "one-process study" -- "$CF" study "$CFG" --out one --quiet
+expect_exit 0 "one-process study" -- "$CF" study "$CFG" --out one --quiet --jobs 1
 $PY - one/summary.h5 <<'PYEOF' || fail=1
 import sys, h5py, numpy as np
 f = h5py.File(sys.argv[1], "r")
@@ -47,7 +47,23 @@ expect_exit 1 "merge before all members (missing one)" -- "$CF" study "$CFG" --o
 expect_exit 0 "merge" -- "$CF" study "$CFG" --out split --merge --quiet --no-figures
 OUT=$($PY "$SAME" one/summary.h5 split/summary.h5 "${CMP[@]}" 2>&1) || { echo "FAIL: --member/--merge differs: $OUT"; fail=1; }
 
-# SIGKILL at several points, rerun until done: the same summary.
+# Members as 2 concurrent processes (--jobs 2; also the default with OMP_NUM_THREADS=2): the same summary.
+expect_exit 0 "study with --jobs 2" -- "$CF" study "$CFG" --out jobs2 --quiet --no-figures --jobs 2
+OUT=$($PY "$SAME" one/summary.h5 jobs2/summary.h5 "${CMP[@]}" 2>&1) || { echo "FAIL: --jobs 2 differs: $OUT"; fail=1; }
+
+# SIGINT to a study running member processes: forwarded once, the members checkpoint, exit 130,
+# no member process left; the rerun completes with the same summary.
+mkdir -p intr && cp one/reference.mesh intr/
+"$CF" study "$CFG" --out intr --quiet --no-figures --jobs 2 & pid=$!
+sleep 2; kill -INT "$pid"; wait "$pid"; code=$?
+if [ "$code" = 130 ] || [ "$code" = 0 ]; then pass_count=$((pass_count + 1)); else echo "FAIL: SIGINT gave exit $code (want 130)"; fail=1; fi
+sleep 0.5
+if pgrep -f -- "/intr --quiet --no-figures --member" >/dev/null; then echo "FAIL: member processes left after SIGINT"; fail=1; fi
+expect_exit 0 "rerun after SIGINT" -- "$CF" study "$CFG" --out intr --quiet --no-figures --jobs 2
+OUT=$($PY "$SAME" one/summary.h5 intr/summary.h5 "${CMP[@]}" 2>&1) || { echo "FAIL: SIGINT + rerun differs: $OUT"; fail=1; }
+
+# SIGKILL at several points (the parent of the member processes: they stop with it and
+# checkpoint), rerun until done: the same summary.
 mkdir -p killed && cp one/reference.mesh killed/   # same mesh file (as a rerun would have)
 for delay in 1.5 3 5; do
   "$CF" study "$CFG" --out killed --quiet --no-figures & pid=$!

@@ -48,7 +48,7 @@ TEST(BadCorpus, EveryFileIsListedAndTheCorpusIsLarge) {
   std::set<std::string> present;
   for (const auto& de : std::filesystem::directory_iterator(test::io_test_data_dir() / "bad")) {
     const std::string n = de.path().filename().string();
-    if (n == "MANIFEST.tsv") continue;
+    if (n == "MANIFEST.tsv" || de.is_directory()) continue;  // config/ has its own manifest (cli.bad_configs)
     present.insert(n);
     EXPECT_TRUE(listed.count(n)) << n << " is in tests/data/bad but not in MANIFEST.tsv";
   }
