@@ -131,13 +131,18 @@ namespace kbase {
 #include "kernels/elem_kernels.inl"
 }  // namespace kbase
 
+// The ISA variants use GCC's target/optimize pragmas. clang (used only for the TSan and fuzz
+// builds, scripts/test.sh) has no such pragmas: there the three namespaces are the baseline code.
+#if !defined(__clang__)
 #pragma GCC push_options
 #pragma GCC target("avx2")
 // AVX2 without FMA (CI machines without AVX-512); no contraction either way.
 #pragma GCC optimize("fp-contract=off")
+#endif
 namespace kavx2 {
 #include "kernels/elem_kernels.inl"
 }  // namespace kavx2
+#if !defined(__clang__)
 #pragma GCC pop_options
 
 #pragma GCC push_options
@@ -145,10 +150,13 @@ namespace kavx2 {
 // AVX-512F has its own FMA instructions and GCC contracts a*b+c by default in C++: switch
 // contraction off so this build gives the same bits as the baseline one.
 #pragma GCC optimize("fp-contract=off")
+#endif
 namespace kavx512 {
 #include "kernels/elem_kernels.inl"
 }  // namespace kavx512
+#if !defined(__clang__)
 #pragma GCC pop_options
+#endif
 
 namespace {
 bool cpu_has_avx512() {

@@ -12,7 +12,9 @@ PKGS=(
   libnanoflann-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev libspdlog-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-numpy python3-h5py python3-matplotlib python3-nibabel
-  clang libclang-rt-14-dev
+  # sanitizer and fuzz stages of scripts/test.sh: clang with its sanitizer/libFuzzer runtimes,
+  # and LLVM's OpenMP runtime with the Archer tool (libarcher.so) for ThreadSanitizer
+  clang libclang-rt-14-dev libomp-14-dev
   openmpi-bin libopenmpi-dev
   slurm-wlm munge
 )

@@ -1,55 +1,88 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer reader targets (tests/fuzz) in build/fuzz with clang and runs each for
-# N seconds (default 20), seeded from tests/data/good and tests/data/bad (files of the target's
-# format). Prints executions per target; exits non-zero if any target finds a crash.
-#   scripts/run-fuzz.sh [seconds] [target...]      e.g. scripts/run-fuzz.sh 60 fuzz_netgen
+# Builds the libFuzzer targets (tests/fuzz; the `fuzz` preset: clang, ASan + UBSan, in
+# build/fuzz) and runs each for N seconds, CORTEXFOLD_FUZZ_JOBS (default 2) targets at a time.
+# Seed corpus of a target: the files of its format in tests/data/good and tests/data/bad, plus
+# tests/fuzz/corpus/<target>/ (fuzz_toml: studies/*.toml, tests/data/studies/*.toml and
+# tests/data/bad/config/*.toml);
+# dictionary: tests/fuzz/dict/<format>.dict. The working corpus grows in build/fuzz/corpus.
+# Prints executions per target; exits non-zero if any target finds a crash, a sanitizer
+# report, a leak, a timeout (> 10 s for one input) or an out-of-memory (> 2 GiB).
+# A crashing input is left in build/fuzz/artifacts/<target>/: add it to tests/data/bad with a
+# MANIFEST.tsv line (readers) or to tests/fuzz/corpus/fuzz_toml (configs) once fixed, so
+# every later run replays it.
+#   scripts/run-fuzz.sh [seconds-per-target] [target...]   e.g. scripts/run-fuzz.sh 60 fuzz_netgen
 set -euo pipefail
-secs="${1:-20}"
+secs="${1:-30}"
 shift || true
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="$root/build/fuzz"
-jobs="${CORTEXFOLD_JOBS:-2}"
-cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCORTEXFOLD_FUZZ=ON \
-  -DCORTEXFOLD_BUILD_TESTS=OFF -DCORTEXFOLD_BUILD_BENCH=OFF -DCORTEXFOLD_WERROR=OFF >/dev/null
+par="${CORTEXFOLD_FUZZ_JOBS:-2}"
+all=(fuzz_netgen fuzz_medit fuzz_gmsh fuzz_vtu fuzz_off fuzz_stl fuzz_ply fuzz_gifti fuzz_toml)
 targets=("$@")
-if [ ${#targets[@]} -eq 0 ]; then
-  targets=(fuzz_netgen fuzz_medit fuzz_gmsh fuzz_vtu fuzz_off fuzz_stl fuzz_ply fuzz_gifti)
-fi
-cmake --build "$build" --target "${targets[@]}" -j"$jobs"
-seed_glob() {
+if [ ${#targets[@]} -eq 0 ]; then targets=("${all[@]}"); fi
+cd "$root"
+cmake --preset fuzz >/dev/null
+cmake --build --preset fuzz --target "${targets[@]}"
+
+seed_globs() {  # file patterns of the target's format
   case "$1" in
-    fuzz_netgen) echo "netgen_*.mesh" ;;
-    fuzz_medit) echo "medit_*.mesh" ;;
-    fuzz_gmsh) echo "*.msh" ;;
-    fuzz_vtu) echo "*.vtu" ;;
-    fuzz_off) echo "*.off" ;;
-    fuzz_stl) echo "*.stl" ;;
-    fuzz_ply) echo "*.ply" ;;
-    fuzz_gifti) echo "*.gii" ;;
+    fuzz_netgen) echo "tests/data/good/netgen_*.mesh tests/data/bad/netgen_*.mesh" ;;
+    fuzz_medit) echo "tests/data/good/medit_*.mesh tests/data/bad/medit_*.mesh" ;;
+    fuzz_gmsh) echo "tests/data/good/*.msh tests/data/bad/*.msh" ;;
+    fuzz_vtu) echo "tests/data/good/*.vtu tests/data/bad/*.vtu" ;;
+    fuzz_off) echo "tests/data/good/*.off tests/data/bad/*.off" ;;
+    fuzz_stl) echo "tests/data/good/*.stl tests/data/bad/*.stl" ;;
+    fuzz_ply) echo "tests/data/good/*.ply tests/data/bad/*.ply" ;;
+    fuzz_gifti) echo "tests/data/good/*.gii tests/data/bad/*.gii" ;;
+    fuzz_toml) echo "studies/*.toml tests/data/studies/*.toml tests/data/bad/config/*.toml" ;;
   esac
 }
-status=0
-summary=""
-for t in "${targets[@]}"; do
-  corpus="$build/corpus/$t"
+
+run_one() {  # target -> build/fuzz/<target>.log and .rc
+  local t="$1" corpus="$build/corpus/$1" dict="$root/tests/fuzz/dict/${1#fuzz_}.dict"
   mkdir -p "$corpus" "$build/artifacts/$t"
-  pat="$(seed_glob "$t")"
-  for d in "$root/tests/data/good" "$root/tests/data/bad"; do
-    # shellcheck disable=SC2086
-    for f in "$d"/$pat; do [ -f "$f" ] && cp -n "$f" "$corpus/" ; done
+  local f
+  # shellcheck disable=SC2046
+  for f in $(seed_globs "$t") tests/fuzz/corpus/"$t"/*; do
+    if [ -f "$f" ]; then cp -n "$f" "$corpus/" || true; fi
   done
-  log="$build/$t.log"
-  set +e
-  ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-    "$build/tests/fuzz/$t" -max_total_time="$secs" -max_len=65536 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
-    -artifact_prefix="$build/artifacts/$t/" "$corpus" >"$log" 2>&1
-  rc=$?
-  set -e
-  execs="$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || true)"
-  if [ -z "$execs" ]; then execs="$(grep -Eo '#[0-9]+' "$log" | tail -1 | tr -d '#')"; fi
-  if [ $rc -ne 0 ]; then status=1; summary+="$t: FAILED (rc=$rc, see $log and $build/artifacts/$t/)"$'\n'; 
-  else summary+="$t: ${execs:-?} executions in ${secs}s, corpus $(ls "$corpus" | wc -l) files"$'\n'; fi
+  local dict_opt=()
+  if [ -f "$dict" ]; then dict_opt=(-dict="$dict"); fi
+  local rc=0
+  # detect_leaks: a leak in one input is a finding too (third-party process-lifetime
+  # allocations are suppressed in tests/sanitizers/lsan.supp).
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1 \
+    UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+    LSAN_OPTIONS="suppressions=$root/tests/sanitizers/lsan.supp:print_suppressions=0" \
+    "$build/tests/fuzz/$t" -max_total_time="$secs" -max_len=65536 -timeout=10 -rss_limit_mb=2048 \
+    -print_final_stats=1 "${dict_opt[@]}" -artifact_prefix="$build/artifacts/$t/" "$corpus" \
+    >"$build/$t.log" 2>&1 || rc=$?
+  echo "$rc" >"$build/$t.rc"
+}
+
+for t in "${targets[@]}"; do
+  rm -f "$build/$t.rc"
+  run_one "$t" &
+  while [ "$(jobs -rp | wc -l)" -ge "$par" ]; do wait -n || true; done
 done
-printf '%s' "$summary"
+wait
+
+status=0
+printf '%-12s %10s %8s %8s  %s\n' target executions exec/s corpus result
+for t in "${targets[@]}"; do
+  log="$build/$t.log"
+  rc="$(cat "$build/$t.rc" 2>/dev/null || echo missing)"
+  execs="$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || true)"
+  rate="$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' || true)"
+  if [ -z "$execs" ]; then execs="$(grep -Eo '^#[0-9]+' "$log" | tail -1 | tr -d '#' || true)"; fi
+  ncorp="$(find "$build/corpus/$t" -type f | wc -l)"
+  if [ "$rc" = 0 ]; then
+    printf '%-12s %10s %8s %8s  ok (%s s)\n' "$t" "${execs:-?}" "${rate:-?}" "$ncorp" "$secs"
+  else
+    status=1
+    printf '%-12s %10s %8s %8s  FAILED (rc=%s)\n' "$t" "${execs:-?}" "${rate:-?}" "$ncorp" "$rc"
+    echo "---- $log (last 60 lines); the input is in $build/artifacts/$t/"
+    tail -60 "$log"
+  fi
+done
 exit $status

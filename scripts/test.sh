@@ -1,26 +1,81 @@
 #!/usr/bin/env bash
-# README command 2: install, build, and run the whole test suite with OMP_NUM_THREADS=2:
-#   1. release build, every test (fast and slow labels, CLI scripts, benchmark smoke tests);
-#   2. with CORTEXFOLD_SANITIZERS=1: the AddressSanitizer + UndefinedBehaviorSanitizer build
-#      and every fast test under it (not yet on by default: see issue "Hardening").
-# CI (.ci/run) runs exactly this. Each stage prints its wall time.
+# README command 2: install, build, and run the whole test suite with OMP_NUM_THREADS=2.
+# CI (.ci/run) runs exactly this. Stages, in order (each prints its wall time):
+#   release  release build (scripts/setup.sh), every test: fast and slow labels, CLI scripts,
+#            benchmark smoke tests;
+#   asan     AddressSanitizer + UndefinedBehaviorSanitizer build (preset asan: GCC, -O1, no
+#            benchmarks) and every fast-label test under it but four open findings listed in
+#            the asan test preset's description (CMakePresets.json). The slow label (long
+#            simulations, real-brain meshes, the Slurm cluster test) is left to the release
+#            stage: at the sanitizers' 2-4x slowdown it alone would exceed the CI budget, and
+#            it runs the same code paths as the fast tests, only on larger inputs;
+#   tsan     ThreadSanitizer build of the kernel tests (preset tsan: clang + LLVM libomp +
+#            the Archer OMPT tool) and those tests: bitwise determinism at 1/2/4 threads of
+#            the solver and of contact, every scatter variant against the serial assembly;
+#   fuzz     libFuzzer: every reader's target (scripts/run-fuzz.sh) for
+#            CORTEXFOLD_FUZZ_SECONDS (default 30) s, two at a time; any crash fails.
+# Environment:
+#   CORTEXFOLD_SANITIZERS=0        only the release stage (quick local runs);
+#   CORTEXFOLD_STAGES="asan fuzz"  exactly these stages (dependencies are always installed).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export OMP_NUM_THREADS=2
+stages="${CORTEXFOLD_STAGES:-release asan tsan fuzz}"
+if [ "${CORTEXFOLD_SANITIZERS:-1}" = 0 ]; then stages="release"; fi
 stage() { echo "=== $1 ($(date -u +%H:%M:%S))"; }
+has() { [[ " $stages " == *" $1 "* ]]; }
 t0=$(date +%s)
-stage "dependencies and release build"
-bash scripts/setup.sh
-stage "release tests"
-ctest --preset release
-t1=$(date +%s)
-echo "release build + tests: $((t1 - t0)) s"
-if [ -n "${CORTEXFOLD_SANITIZERS:-}" ]; then
+summary=""
+lap() {  # name, start time
+  local s=$(($(date +%s) - $2))
+  echo "=== $1: $s s"
+  summary+="$(printf '  %-34s %5d s' "$1" "$s")"$'\n'
+}
+
+if has release; then
+  t=$(date +%s)
+  stage "dependencies and release build"
+  bash scripts/setup.sh
+  lap "release build (with dependencies)" "$t"
+  t=$(date +%s)
+  stage "release tests"
+  ctest --preset release
+  lap "release tests" "$t"
+else
+  bash scripts/install-deps.sh
+fi
+
+if has asan; then
+  t=$(date +%s)
   stage "ASan + UBSan build"
   cmake --preset asan
   cmake --build --preset asan
-  stage "ASan + UBSan tests"
+  lap "ASan + UBSan build" "$t"
+  t=$(date +%s)
+  stage "ASan + UBSan tests (fast label)"
   ctest --preset asan
-  echo "sanitizer build + tests: $(($(date +%s) - t1)) s"
+  lap "ASan + UBSan tests" "$t"
 fi
-echo "all test stages passed in $(($(date +%s) - t0)) s"
+
+if has tsan; then
+  t=$(date +%s)
+  stage "TSan build (test_kernels)"
+  cmake --preset tsan
+  cmake --build --preset tsan
+  lap "TSan build" "$t"
+  t=$(date +%s)
+  stage "TSan tests (kernels, determinism)"
+  ctest --preset tsan
+  lap "TSan tests" "$t"
+fi
+
+if has fuzz; then
+  t=$(date +%s)
+  stage "fuzzing (build + every reader target)"
+  bash scripts/run-fuzz.sh "${CORTEXFOLD_FUZZ_SECONDS:-30}"
+  lap "fuzz build + runs" "$t"
+fi
+
+echo "=== stage times"
+printf '%s' "$summary"
+echo "all test stages ($stages) passed in $(($(date +%s) - t0)) s"

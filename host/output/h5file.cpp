@@ -40,6 +40,12 @@ void quiet_hdf5() {
   (void)done;
 }
 
+// H5dont_atexit() must come before anything initialises HDF5, and a static initialiser in any
+// translation unit may (the H5T_NATIVE_* macros call H5open): a constructor of priority 101
+// runs before every C++ dynamic initialiser. (Under ASan the initialisation order changed and
+// the at-exit crash above came back.)
+__attribute__((constructor(101))) void cf_hdf5_dont_atexit() { H5dont_atexit(); }
+
 // The most specific message of HDF5's current error stack (captured right after a failing
 // call, before the next API call clears it). For system-call failures HDF5's description
 // contains "error message = '<strerror>'"; that part is returned alone.

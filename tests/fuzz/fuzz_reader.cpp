@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "host/core/error.hpp"
@@ -58,15 +59,23 @@ void read_one(const std::string& path) {
   }
 }
 
+// The per-process input file, removed when the fuzzer exits.
+struct InputFile {
+  std::string path = "/tmp/cortexfold-fuzz-" + std::to_string(::getpid()) + extension();
+  ~InputFile() { std::remove(path.c_str()); }
+};
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const std::string path = "/tmp/cortexfold-fuzz-" + std::to_string(::getpid()) + extension();
+  static const InputFile input;
+  const std::string& path = input.path;
   if (std::FILE* f = std::fopen(path.c_str(), "wb")) {
     if (size > 0) std::fwrite(data, 1, size, f);
     std::fclose(f);
   } else {
-    return 0;
+    std::fprintf(stderr, "fuzz: cannot write %s\n", path.c_str());  // fuzzing nothing is no pass
+    std::abort();
   }
   try {
     read_one(path);
