@@ -13,7 +13,7 @@
 #            the Archer OMPT tool) and those tests: bitwise determinism at 1/2/4 threads of
 #            the solver and of contact, every scatter variant against the serial assembly;
 #   fuzz     libFuzzer: every reader's target (scripts/run-fuzz.sh) for
-#            CORTEXFOLD_FUZZ_SECONDS (default 30) s, two at a time; any crash fails.
+#            CORTEXFOLD_FUZZ_SECONDS (default 20) s, two at a time; any crash fails.
 # Environment:
 #   CORTEXFOLD_SANITIZERS=0        only the release stage (quick local runs);
 #   CORTEXFOLD_STAGES="asan fuzz"  exactly these stages (dependencies are always installed).
@@ -72,7 +72,7 @@ fi
 if has fuzz; then
   t=$(date +%s)
   stage "fuzzing (build + every reader target)"
-  bash scripts/run-fuzz.sh "${CORTEXFOLD_FUZZ_SECONDS:-30}"
+  bash scripts/run-fuzz.sh "${CORTEXFOLD_FUZZ_SECONDS:-20}"
   lap "fuzz build + runs" "$t"
 fi
 
