@@ -603,7 +603,8 @@ void resolve_jobs(const StudyConfig& cfg, const StudyOptions& opt, const Prepare
   spec.jobs = 1;
   const int threads = omp_get_max_threads();
   const long long requested = opt.jobs >= 0 ? opt.jobs : cfg.jobs;
-  if (opt.mpi_size > 1 || opt.member >= 0 || opt.binary.empty() || pending < 2 || requested == 1) return;
+  // Under MPI (a barrier is set) ranks are the parallelism; forking an MPI process is unsafe.
+  if (opt.mpi_size > 1 || opt.barrier || opt.member >= 0 || opt.binary.empty() || pending < 2 || requested == 1) return;
   long long j = requested > 0 ? requested : threads;
   if (requested == 0) {
     const TetSurface surf = extract_surface(p.mesh);
