@@ -3,6 +3,7 @@ project(cortexfold VERSION 0.1.0 LANGUAGES C CXX)
 
 # ---------------------------------------------------------------- options
 option(CORTEXFOLD_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(CORTEXFOLD_BUILD_SLOW_TESTS "Build the slow-label GoogleTest executables (tests/*/slow/)" ON)
 option(CORTEXFOLD_BUILD_BENCH "Build bench/ (Google Benchmark); also registered as ctest smoke tests" ON)
 option(CORTEXFOLD_WITH_MPI "Build the MPI study driver (OpenMPI from Debian; off when MPI is not found)" ON)
 option(CORTEXFOLD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
