@@ -118,6 +118,7 @@ struct Prepared {
   double dt = 0;
   long long steps = 0;
   std::vector<long long> snapshot_steps;  ///< resolved, includes 0 and steps
+  RunMemoryEstimate run_memory;           ///< one member run (checked here, caps --jobs)
 };
 
 // create_directories, with the failure (a path under a file, a read-only or full disk) as an
@@ -165,10 +166,10 @@ Prepared prepare(const StudyConfig& cfg, bool quiet) {
   // Refused before the probe allocates a solver (host/sim/run.hpp; the limit comes from
   // --memory-limit via CORTEXFOLD_MEMORY_LIMIT, else the available memory).
   TetSurface surf = extract_surface(p.mesh);
-  check_run_memory(estimate_run_memory(p.mesh.num_nodes(), p.mesh.num_tets(), surf.surface.num_vertices(),
-                                       surf.surface.num_faces(), cfg.snapshot_steps.size() + cfg.snapshot_t.size() + 2,
-                                       false),
-                   resolve_memory_limit(""), mesh_path);
+  p.run_memory = estimate_run_memory(p.mesh.num_nodes(), p.mesh.num_tets(), surf.surface.num_vertices(),
+                                     surf.surface.num_faces(), cfg.snapshot_steps.size() + cfg.snapshot_t.size() + 2,
+                                     false);
+  check_run_memory(p.run_memory, resolve_memory_limit(""), mesh_path);
   Simulation probe(p.mesh, std::move(surf), cfg.sim);
   p.sim = probe.config();
   p.dt = probe.dt();
@@ -607,11 +608,7 @@ void resolve_jobs(const StudyConfig& cfg, const StudyOptions& opt, const Prepare
   if (opt.mpi_size > 1 || opt.barrier || opt.member >= 0 || opt.binary.empty() || pending < 2 || requested == 1) return;
   long long j = requested > 0 ? requested : threads;
   if (requested == 0) {
-    const TetSurface surf = extract_surface(p.mesh);
-    const size64_t per_member =
-        estimate_run_memory(p.mesh.num_nodes(), p.mesh.num_tets(), surf.surface.num_vertices(),
-                            surf.surface.num_faces(), p.snapshot_steps.size(), false)
-            .total();
+    const size64_t per_member = p.run_memory.total();
     const MemoryLimit limit = resolve_memory_limit("");
     if (limit.enforce && per_member > 0) j = std::min<long long>(j, std::max<long long>(1, limit.bytes / per_member));
   }
