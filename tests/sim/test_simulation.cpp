@@ -10,40 +10,17 @@
 #include "host/mesh/normalize.hpp"
 #include "host/mesh/reorder.hpp"
 #include "host/sim/simulation.hpp"
+#include "sim/cube_mesh.hpp"
 #include "testutil.hpp"
 
 namespace cf {
 namespace {
 
-// [-1,1]^3 grid of n^3 cubes, 6 tets each (Kuhn split), validated.
+// test::kuhn_cube, validated as a file's mesh would be (nothing left to reorient).
 TetMesh cube_mesh(int n) {
-  TetMesh m;
-  const int np = n + 1;
-  m.nodes.resize(np * np * np, 3);
-  auto id = [&](int i, int j, int k) { return (k * np + j) * np + i; };
-  for (int k = 0; k < np; ++k)
-    for (int j = 0; j < np; ++j)
-      for (int i = 0; i < np; ++i) m.nodes.row(id(i, j, k)) << -1 + 2.0 * i / n, -1 + 2.0 * j / n, -1 + 2.0 * k / n;
-  const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-  std::vector<index_t> t;
-  for (int k = 0; k < n; ++k)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i)
-        for (const auto& p : perms) {
-          int c[3] = {0, 0, 0};
-          t.push_back(id(i, j, k));
-          for (int s = 0; s < 3; ++s) {
-            c[p[s]] = 1;
-            t.push_back(id(i + c[0], j + c[1], k + c[2]));
-          }
-        }
-  m.tets.resize(static_cast<Eigen::Index>(t.size() / 4), 4);
-  for (size_t e = 0; e < t.size() / 4; ++e)
-    for (int a = 0; a < 4; ++a) m.tets(static_cast<Eigen::Index>(e), a) = t[4 * e + a];
-  m.tet_domain.assign(t.size() / 4, 1);
-  m.reset_input_ids();
+  TetMesh m = test::kuhn_cube(n);
   m.source = "cube_mesh";
-  validate_tet_mesh(m);  // fixes the orientation of half the tets
+  validate_tet_mesh(m);
   return m;
 }
 
