@@ -45,29 +45,21 @@ else
   bash scripts/install-deps.sh
 fi
 
-if has asan; then
+# A sanitizer stage: configure + build preset $1, then its test preset. $2: what it is, $3: its tests.
+preset_stage() {
+  local t
   t=$(date +%s)
-  stage "ASan + UBSan build"
-  cmake --preset asan
-  cmake --build --preset asan
-  lap "ASan + UBSan build" "$t"
+  stage "$2 build"
+  cmake --preset "$1"
+  cmake --build --preset "$1"
+  lap "$2 build" "$t"
   t=$(date +%s)
-  stage "ASan + UBSan tests (fast label)"
-  ctest --preset asan
-  lap "ASan + UBSan tests" "$t"
-fi
-
-if has tsan; then
-  t=$(date +%s)
-  stage "TSan build (test_kernels)"
-  cmake --preset tsan
-  cmake --build --preset tsan
-  lap "TSan build" "$t"
-  t=$(date +%s)
-  stage "TSan tests (kernels, determinism)"
-  ctest --preset tsan
-  lap "TSan tests" "$t"
-fi
+  stage "$2 tests ($3)"
+  ctest --preset "$1"
+  lap "$2 tests" "$t"
+}
+if has asan; then preset_stage asan "ASan + UBSan" "fast label"; fi
+if has tsan; then preset_stage tsan "TSan" "kernels, determinism"; fi
 
 if has fuzz; then
   t=$(date +%s)
