@@ -12,3 +12,9 @@ foreach(src ${bench_srcs})
     set_tests_properties(bench.${stem} PROPERTIES LABELS "fast;bench" ENVIRONMENT "OMP_NUM_THREADS=2")
   endif()
 endforeach()
+if(CORTEXFOLD_BUILD_TESTS)
+  # the interleaved-rounds mode (the speed-up figure of docs/solver.md) prints a SCALING line per thread count
+  add_test(NAME bench.bench_solver_rounds COMMAND bench_solver --smoke --variants block --threads 1,2 --rounds 2)
+  set_tests_properties(bench.bench_solver_rounds PROPERTIES LABELS "fast;bench" ENVIRONMENT "OMP_NUM_THREADS=2"
+                       PASS_REGULAR_EXPRESSION "SCALING [^\n]*threads=2 [^\n]*median_round_speedup=")
+endif()

@@ -4,7 +4,8 @@
 // figures wanted are rates per thread and per CPU-second, printed as greppable lines).
 //
 //   bench_solver [--smoke] [--sizes 1e5,1e6] [--threads 1,2] [--variants block,element,atomic,thread-buffers]
-//                [--seconds S] [--grid] [--isa avx512|avx2|baseline] [--min-tets-per-thread N]
+//                [--seconds S] [--grid] [--isa avx512|avx2|baseline] [--min-tets-per-thread N] [--block-size B]
+//                [--rounds R]
 //
 // Mesh (default): cf::generate_ellipsoid (gmsh HXT, uniform h) with semi-axes (1, 0.8, 0.7),
 // h chosen so that the tet count is within ~5 % of the requested one (the regular-tet
@@ -17,6 +18,7 @@
 #include <omp.h>
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -97,15 +99,68 @@ std::vector<std::string> split(const std::string& s) {
 
 }  // namespace
 
+/// --rounds R: one Simulation, R rounds; each round runs every thread count for `seconds` of
+/// wall time, one after the other. On a shared machine the load drifts between runs of
+/// seconds; rates measured alternately inside one round see the same load, so the per-round
+/// ratio (median over rounds) is the robust speed-up figure; best = the least disturbed round.
+void interleaved_rounds(const cf::TetMesh& mesh, const cf::TetSurface& surf, const cf::SimConfig& cfg,
+                        const std::string& vname, const std::vector<int>& threads, int rounds, double seconds) {
+  const double T = mesh.num_tets();
+  omp_set_num_threads(*std::max_element(threads.begin(), threads.end()));
+  cf::Simulation sim(mesh, surf, cfg);
+  auto& s = sim.solver();
+  s.step(3);
+  std::vector<std::vector<double>> rate(threads.size()), ratio(threads.size());
+  std::vector<std::vector<double>> phase_ns(threads.size());  // best ns/tet-step of volumes, forces
+  for (int r = 0; r < rounds; ++r) {
+    std::vector<double> this_round(threads.size());
+    for (size_t i = 0; i < threads.size(); ++i) {
+      omp_set_num_threads(threads[i]);
+      s.step(1);
+      s.reset_phase_times();
+      int steps = 0;
+      const auto w0 = std::chrono::steady_clock::now();
+      double wall = 0;
+      do {
+        steps += s.step(2);
+        wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+      } while (wall < seconds);
+      this_round[i] = T * steps / wall;
+      rate[i].push_back(this_round[i]);
+      const auto& pt = s.phase_times();
+      std::printf("ROUND %d tets=%d variant=%s threads=%d tet_steps_per_s=%.4g volumes_ns=%.2f forces_ns=%.2f "
+                  "contact_ns=%.2f update_ns=%.2f\n",
+                  r, mesh.num_tets(), vname.c_str(), threads[i], this_round[i], 1e9 * pt.volumes / (T * steps),
+                  1e9 * pt.forces / (T * steps), 1e9 * pt.contact / (T * steps), 1e9 * (pt.update + pt.nodal_j) / (T * steps));
+    }
+    for (size_t i = 0; i < threads.size(); ++i) ratio[i].push_back(this_round[i] / this_round[0]);
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  };
+  const double best0 = *std::max_element(rate[0].begin(), rate[0].end());
+  for (size_t i = 0; i < threads.size(); ++i) {
+    const double best = *std::max_element(rate[i].begin(), rate[i].end());
+    std::printf("SCALING tets=%d variant=%s threads=%d rounds=%d best=%.4g median=%.4g best_per_thread=%.4g "
+                "speedup_of_best=%.3f median_round_speedup=%.3f (vs threads=%d)\n",
+                mesh.num_tets(), vname.c_str(), threads[i], rounds, best, median(rate[i]), best / threads[i], best / best0,
+                median(ratio[i]), threads[0]);
+  }
+  std::fflush(stdout);
+}
+
 int main(int argc, char** argv) {
   cf::tune_allocator_for_large_arrays();
   bool smoke = false, use_gmsh = true;
   std::string isa = "avx512";
   long min_tets_per_thread = 0;
+  long block_size = 0;  // 0: the solver default
   std::vector<double> sizes = {1e5, 1e6};
   std::vector<int> threads = {1, 2};
   std::vector<std::string> variants = {"block", "element", "atomic", "thread-buffers"};
   double seconds = 2.0;
+  int rounds = 0;  // > 0: interleaved rounds (see --rounds)
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -121,7 +176,9 @@ int main(int argc, char** argv) {
     else if (a == "--isa") isa = next();
     else if (a == "--baseline-isa") isa = "baseline";
     else if (a == "--min-tets-per-thread") min_tets_per_thread = std::stol(next());
+    else if (a == "--block-size") block_size = std::stol(next());
     else if (a == "--seconds") seconds = std::stod(next());
+    else if (a == "--rounds") rounds = std::stoi(next());
     else if (a == "--sizes") { sizes.clear(); for (auto& s : split(next())) sizes.push_back(std::stod(s)); }
     else if (a == "--threads") { threads.clear(); for (auto& s : split(next())) threads.push_back(std::stoi(s)); }
     else if (a == "--variants") variants = split(next());
@@ -161,12 +218,17 @@ int main(int argc, char** argv) {
         cfg.solver.allow_avx512 = isa == "avx512";
         cfg.solver.allow_avx2 = isa != "baseline";
         cfg.solver.min_tets_per_thread = static_cast<cf::index_t>(min_tets_per_thread);
+        if (block_size > 0) cfg.solver.block_size = static_cast<cf::index_t>(block_size);
         // mesh spacing of the normalised mesh: mean surface edge length
         double el = 0;
         const auto& F = surf.surface.F;
         for (Eigen::Index f = 0; f < F.rows(); ++f) el += (surf.surface.V.row(F(f, 0)) - surf.surface.V.row(F(f, 1))).norm();
         cfg.solver.a = el / static_cast<double>(F.rows());
         cfg.solver.growth.H0 = std::max(0.042, 2.5 * cfg.solver.a);
+        if (rounds > 0) {
+          interleaved_rounds(mesh, surf, cfg, vname, threads, rounds, seconds);
+          continue;
+        }
         for (int nt : threads) {
           omp_set_num_threads(nt);
           cf::Simulation sim(mesh, surf, cfg);
