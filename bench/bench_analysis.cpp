@@ -17,10 +17,10 @@
 #include <string>
 #include <vector>
 
-#include "host/core/allocator.hpp"
 #include "host/analysis/compare.hpp"
 #include "host/analysis/icosphere.hpp"
 #include "host/analysis/smoothing.hpp"
+#include "host/core/allocator.hpp"
 
 using namespace cf;
 using namespace cf::analysis;
@@ -87,13 +87,15 @@ int main(int argc, char** argv) {
     const double ta = std::chrono::duration<double>(t1 - t0).count();
     const double tr = std::chrono::duration<double>(t2 - t1).count();
     const PhaseTimes& p = a.times;
-    fmt::print("{:>8} {:>7.3f} {:>7.3f} {:>7.3f} {:>7.3f} {:>7.3f} {:>7.3f} {:>7.3f} {:>7.3f} {:>7.3f} {:>8.3f} {:>8.1f}\n",
-               A.num_vertices(), p.check, p.operators, p.textures, p.smoothing, p.eigen, p.selection, p.map, p.shape, tr,
-               ta + tr, peak_rss_mb());
-    fmt::print("PERFORMANCE vertices={} total_s={:.3f} eigen_s={:.3f} eigen_backend={} arpack_restarts={} "
-               "solves={} residual={:.1e} r={:.5f} r_area={:.5f} fallbacks={} peak_rss_mb={:.1f}\n",
-               A.num_vertices(), ta + tr, p.eigen, a.eig.backend, a.eig.iterations, a.eig.operator_applications,
-               a.eig.max_residual, r.r, rw.r, st.fallbacks(), peak_rss_mb());
+    fmt::print(
+        "{:>8} {:>7.3f} {:>7.3f} {:>7.3f} {:>7.3f} {:>7.3f} {:>7.3f} {:>7.3f} {:>7.3f} {:>7.3f} {:>8.3f} {:>8.1f}\n",
+        A.num_vertices(), p.check, p.operators, p.textures, p.smoothing, p.eigen, p.selection, p.map, p.shape, tr,
+        ta + tr, peak_rss_mb());
+    fmt::print(
+        "PERFORMANCE vertices={} total_s={:.3f} eigen_s={:.3f} eigen_backend={} arpack_restarts={} "
+        "solves={} residual={:.1e} r={:.5f} r_area={:.5f} fallbacks={} peak_rss_mb={:.1f}\n",
+        A.num_vertices(), ta + tr, p.eigen, a.eig.backend, a.eig.iterations, a.eig.operator_applications,
+        a.eig.max_residual, r.r, rw.r, st.fallbacks(), peak_rss_mb());
   }
   return 0;
 }

@@ -35,7 +35,8 @@ void bench_generate(benchmark::State& st, cf::EllipsoidSpec spec) {
     benchmark::DoNotOptimize(m.nodes.data());
   }
   st.counters["tets"] = static_cast<double>(tets);
-  st.counters["tets_per_s"] = benchmark::Counter(static_cast<double>(tets), benchmark::Counter::kIsIterationInvariantRate);
+  st.counters["tets_per_s"] =
+      benchmark::Counter(static_cast<double>(tets), benchmark::Counter::kIsIterationInvariantRate);
 }
 
 void bench_quality(benchmark::State& st, double h) {

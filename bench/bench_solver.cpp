@@ -14,7 +14,8 @@
 // clipped to the same ellipsoid (cubes whose centre is inside); meshes instantly.
 // Output, one line per run:
 //   PERFORMANCE tets=... variant=... threads=... isa=... colours=... steps=... tet_steps_per_s=...
-//     per_thread=... per_cpu_s=... bytes_per_tet=... volumes=..% nodal=..% forces=..% contact=..% update=..% rebuild=..%
+//     per_thread=... per_cpu_s=... bytes_per_tet=... volumes=..% nodal=..% forces=..% contact=..% update=..%
+//     rebuild=..%
 #include <omp.h>
 #include <sys/resource.h>
 
@@ -128,10 +129,11 @@ void interleaved_rounds(const cf::TetMesh& mesh, const cf::TetSurface& surf, con
       this_round[i] = T * steps / wall;
       rate[i].push_back(this_round[i]);
       const auto& pt = s.phase_times();
-      std::printf("ROUND %d tets=%d variant=%s threads=%d tet_steps_per_s=%.4g volumes_ns=%.2f forces_ns=%.2f "
-                  "contact_ns=%.2f update_ns=%.2f\n",
-                  r, mesh.num_tets(), vname.c_str(), threads[i], this_round[i], 1e9 * pt.volumes / (T * steps),
-                  1e9 * pt.forces / (T * steps), 1e9 * pt.contact / (T * steps), 1e9 * (pt.update + pt.nodal_j) / (T * steps));
+      std::printf(
+          "ROUND %d tets=%d variant=%s threads=%d tet_steps_per_s=%.4g volumes_ns=%.2f forces_ns=%.2f "
+          "contact_ns=%.2f update_ns=%.2f\n",
+          r, mesh.num_tets(), vname.c_str(), threads[i], this_round[i], 1e9 * pt.volumes / (T * steps),
+          1e9 * pt.forces / (T * steps), 1e9 * pt.contact / (T * steps), 1e9 * (pt.update + pt.nodal_j) / (T * steps));
     }
     for (size_t i = 0; i < threads.size(); ++i) ratio[i].push_back(this_round[i] / this_round[0]);
   }
@@ -142,10 +144,11 @@ void interleaved_rounds(const cf::TetMesh& mesh, const cf::TetSurface& surf, con
   const double best0 = *std::max_element(rate[0].begin(), rate[0].end());
   for (size_t i = 0; i < threads.size(); ++i) {
     const double best = *std::max_element(rate[i].begin(), rate[i].end());
-    std::printf("SCALING tets=%d variant=%s threads=%d rounds=%d best=%.4g median=%.4g best_per_thread=%.4g "
-                "speedup_of_best=%.3f median_round_speedup=%.3f (vs threads=%d)\n",
-                mesh.num_tets(), vname.c_str(), threads[i], rounds, best, median(rate[i]), best / threads[i], best / best0,
-                median(ratio[i]), threads[0]);
+    std::printf(
+        "SCALING tets=%d variant=%s threads=%d rounds=%d best=%.4g median=%.4g best_per_thread=%.4g "
+        "speedup_of_best=%.3f median_round_speedup=%.3f (vs threads=%d)\n",
+        mesh.num_tets(), vname.c_str(), threads[i], rounds, best, median(rate[i]), best / threads[i], best / best0,
+        median(ratio[i]), threads[0]);
   }
   std::fflush(stdout);
 }
@@ -170,18 +173,32 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (a == "--smoke") smoke = true;
-    else if (a == "--grid") use_gmsh = false;
-    else if (a == "--gmsh") use_gmsh = true;
-    else if (a == "--isa") isa = next();
-    else if (a == "--baseline-isa") isa = "baseline";
-    else if (a == "--min-tets-per-thread") min_tets_per_thread = std::stol(next());
-    else if (a == "--block-size") block_size = std::stol(next());
-    else if (a == "--seconds") seconds = std::stod(next());
-    else if (a == "--rounds") rounds = std::stoi(next());
-    else if (a == "--sizes") { sizes.clear(); for (auto& s : split(next())) sizes.push_back(std::stod(s)); }
-    else if (a == "--threads") { threads.clear(); for (auto& s : split(next())) threads.push_back(std::stoi(s)); }
-    else if (a == "--variants") variants = split(next());
+    if (a == "--smoke")
+      smoke = true;
+    else if (a == "--grid")
+      use_gmsh = false;
+    else if (a == "--gmsh")
+      use_gmsh = true;
+    else if (a == "--isa")
+      isa = next();
+    else if (a == "--baseline-isa")
+      isa = "baseline";
+    else if (a == "--min-tets-per-thread")
+      min_tets_per_thread = std::stol(next());
+    else if (a == "--block-size")
+      block_size = std::stol(next());
+    else if (a == "--seconds")
+      seconds = std::stod(next());
+    else if (a == "--rounds")
+      rounds = std::stoi(next());
+    else if (a == "--sizes") {
+      sizes.clear();
+      for (auto& s : split(next())) sizes.push_back(std::stod(s));
+    } else if (a == "--threads") {
+      threads.clear();
+      for (auto& s : split(next())) threads.push_back(std::stoi(s));
+    } else if (a == "--variants")
+      variants = split(next());
     else {
       std::fprintf(stderr, "bench_solver: unknown option %s\n", a.c_str());
       return 2;
@@ -196,7 +213,9 @@ int main(int argc, char** argv) {
       cf::TetMesh mesh;
       if (use_gmsh) {
         cf::EllipsoidSpec spec;
-        spec.a = 1.0; spec.b = 0.8; spec.c = 0.7;
+        spec.a = 1.0;
+        spec.b = 0.8;
+        spec.c = 0.7;
         // regular-tet volume (1.28 h)^3 / (6 sqrt 2): measured so that the tet count is within ~5 %
         spec.h = std::cbrt(6 * std::sqrt(2.0) * (4.0 / 3.0 * M_PI * 0.56) / target) / 1.28;
         mesh = cf::generate_ellipsoid(spec);
@@ -222,7 +241,8 @@ int main(int argc, char** argv) {
         // mesh spacing of the normalised mesh: mean surface edge length
         double el = 0;
         const auto& F = surf.surface.F;
-        for (Eigen::Index f = 0; f < F.rows(); ++f) el += (surf.surface.V.row(F(f, 0)) - surf.surface.V.row(F(f, 1))).norm();
+        for (Eigen::Index f = 0; f < F.rows(); ++f)
+          el += (surf.surface.V.row(F(f, 0)) - surf.surface.V.row(F(f, 1))).norm();
         cfg.solver.a = el / static_cast<double>(F.rows());
         cfg.solver.growth.H0 = std::max(0.042, 2.5 * cfg.solver.a);
         if (rounds > 0) {
@@ -255,12 +275,13 @@ int main(int argc, char** argv) {
               "per_thread=%.4g per_cpu_s=%.4g bytes_per_tet=%.1f volumes=%.1f%% nodal=%.1f%% forces=%.1f%% "
               "contact=%.1f%% update=%.1f%% rebuild=%.1f%% rebuilds=%d inverted=%d pairs_per_surf_vert=%.2f "
               "estimate_over_state_bytes=%.3f\n",
-              mesh.num_tets(), vname.c_str(), nt, used, s.kernel_isa(), s.schedule().num_colours(), steps, rate, rate / used,
-              T * steps / cpu, static_cast<double>(s.state_bytes()) / T, 100 * pt.volumes / tot, 100 * pt.nodal_j / tot,
-              100 * pt.forces / tot, 100 * pt.contact / tot, 100 * pt.update / tot, 100 * pt.rebuild / tot,
-              s.contact().num_rebuilds(), s.stats().inverted,
+              mesh.num_tets(), vname.c_str(), nt, used, s.kernel_isa(), s.schedule().num_colours(), steps, rate,
+              rate / used, T * steps / cpu, static_cast<double>(s.state_bytes()) / T, 100 * pt.volumes / tot,
+              100 * pt.nodal_j / tot, 100 * pt.forces / tot, 100 * pt.contact / tot, 100 * pt.update / tot,
+              100 * pt.rebuild / tot, s.contact().num_rebuilds(), s.stats().inverted,
               static_cast<double>(s.contact().num_pairs()) / surf.surface.num_vertices(),
-              static_cast<double>(cf::estimate_solver_bytes(mesh.num_nodes(), mesh.num_tets(), surf.surface.num_vertices())) /
+              static_cast<double>(
+                  cf::estimate_solver_bytes(mesh.num_nodes(), mesh.num_tets(), surf.surface.num_vertices())) /
                   static_cast<double>(s.state_bytes()));
           std::fflush(stdout);
         }

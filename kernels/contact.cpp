@@ -1,10 +1,10 @@
 #include "kernels/contact.hpp"
 
-#include <nanoflann.hpp>
 #include <omp.h>
 
 #include <algorithm>
 #include <cmath>
+#include <nanoflann.hpp>
 
 namespace cf {
 
@@ -51,7 +51,9 @@ struct CentroidCloud {
   size_t kdtree_get_point_count() const { return pts->size() / 3; }
   real_t kdtree_get_pt(size_t i, size_t d) const { return (*pts)[3 * i + d]; }
   template <class BBox>
-  bool kdtree_get_bbox(BBox&) const { return false; }
+  bool kdtree_get_bbox(BBox&) const {
+    return false;
+  }
 };
 using CentroidTree =
     nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<real_t, CentroidCloud>, CentroidCloud, 3, index_t>;
@@ -105,7 +107,8 @@ void faces_within_for_surf_verts(const std::vector<index_t>& surf_to_node, const
   }
   begin.assign(static_cast<size_t>(ns) + 1, 0);
   for (index_t s = 0; s < ns; ++s)
-    begin[static_cast<size_t>(s) + 1] = begin[static_cast<size_t>(s)] + static_cast<index_t>(lists[static_cast<size_t>(s)].size());
+    begin[static_cast<size_t>(s) + 1] =
+        begin[static_cast<size_t>(s)] + static_cast<index_t>(lists[static_cast<size_t>(s)].size());
   out.resize(static_cast<size_t>(begin.back()));
   for (index_t s = 0; s < ns; ++s)
     std::copy(lists[static_cast<size_t>(s)].begin(), lists[static_cast<size_t>(s)].end(),
@@ -142,15 +145,16 @@ void ContactState::init(std::vector<index_t> surf_to_node, std::vector<index_t> 
     }
     // Excluded: within hc at rest AND the face contains a 1-ring neighbour of s.
     std::vector<index_t> cand_begin, cand;
-    faces_within_for_surf_verts(surf_to_node_, faces_, x0, hc_, [](index_t, index_t) { return false; }, cand_begin,
-                                cand);
+    faces_within_for_surf_verts(
+        surf_to_node_, faces_, x0, hc_, [](index_t, index_t) { return false; }, cand_begin, cand);
     std::vector<index_t> keep;
     for (index_t s = 0; s < ns; ++s) {
       const auto& r = ring[static_cast<size_t>(s)];
       for (index_t k = cand_begin[static_cast<size_t>(s)]; k < cand_begin[static_cast<size_t>(s) + 1]; ++k) {
         const index_t f = cand[static_cast<size_t>(k)];
         bool close = false;
-        for (int i = 0; i < 3; ++i) close |= std::binary_search(r.begin(), r.end(), faces_[3 * static_cast<size_t>(f) + i]);
+        for (int i = 0; i < 3; ++i)
+          close |= std::binary_search(r.begin(), r.end(), faces_[3 * static_cast<size_t>(f) + i]);
         if (close) excl_face_.push_back(f);
       }
       excl_begin_[static_cast<size_t>(s) + 1] = static_cast<index_t>(excl_face_.size());
@@ -206,21 +210,24 @@ void ContactState::rebuild_for_surf_verts(const real_t* x) {
   // triangle corner, in ascending pair order (fixed, thread-independent).
   tr_begin_.assign(static_cast<size_t>(ns) + 1, 0);
   for (size_t k = 0; k < np; ++k)
-    for (int c = 0; c < 3; ++c) ++tr_begin_[static_cast<size_t>(faces_[3 * static_cast<size_t>(pair_face_[k]) + c]) + 1];
+    for (int c = 0; c < 3; ++c)
+      ++tr_begin_[static_cast<size_t>(faces_[3 * static_cast<size_t>(pair_face_[k]) + c]) + 1];
   for (index_t s = 0; s < ns; ++s) tr_begin_[static_cast<size_t>(s) + 1] += tr_begin_[static_cast<size_t>(s)];
   tr_entry_.resize(static_cast<size_t>(tr_begin_.back()));
   std::vector<index_t> pos(tr_begin_.begin(), tr_begin_.end() - 1);
   for (size_t k = 0; k < np; ++k)
     for (int c = 0; c < 3; ++c) {
       const index_t t = faces_[3 * static_cast<size_t>(pair_face_[k]) + c];
-      tr_entry_[static_cast<size_t>(pos[static_cast<size_t>(t)]++)] = static_cast<index_t>(3 * k + static_cast<size_t>(c));
+      tr_entry_[static_cast<size_t>(pos[static_cast<size_t>(t)]++)] =
+          static_cast<index_t>(3 * k + static_cast<size_t>(c));
     }
   pair_f_.assign(3 * np, 0.0);
   pair_bary_.assign(3 * np, 0.0);
   x_at_rebuild_.resize(3 * static_cast<size_t>(ns));
   for (index_t s = 0; s < ns; ++s)
     for (int d = 0; d < 3; ++d)
-      x_at_rebuild_[3 * static_cast<size_t>(s) + d] = x[3 * static_cast<size_t>(surf_to_node_[static_cast<size_t>(s)]) + d];
+      x_at_rebuild_[3 * static_cast<size_t>(s) + d] =
+          x[3 * static_cast<size_t>(surf_to_node_[static_cast<size_t>(s)]) + d];
   ++rebuilds_;
 }
 
@@ -242,8 +249,8 @@ size64_t ContactState::bytes() const {
          v(tr_begin_) + v(tr_entry_) + v(pair_f_) + v(pair_bary_) + v(self_f_) + v(x_at_rebuild_);
 }
 
-void ContactState::compute_pair_forces_for_surf_verts(const real_t* x, const real_t* vn0, const real_t* gr,
-                                                      real_t rho, real_t K, real_t dt, bool nowait) {
+void ContactState::compute_pair_forces_for_surf_verts(const real_t* x, const real_t* vn0, const real_t* gr, real_t rho,
+                                                      real_t K, real_t dt, bool nowait) {
   const index_t ns = num_surf_verts();
   // f = kc a^2 (r - hc)/hc (q - p)/r  is a spring of stiffness kc a^2 / hc [force/length].
   const real_t k_nominal = params_.kc_factor * K * a_ * a_ / hc_;
@@ -276,12 +283,18 @@ void ContactState::compute_pair_forces_for_surf_verts(const real_t* x, const rea
         const real_t fn = F.dot(n);
         if (fn < 0) F -= 2.0 * fn * n;
       }
-      pf[0] = F(0); pf[1] = F(1); pf[2] = F(2);
-      pb[0] = cp.u; pb[1] = cp.v; pb[2] = cp.w;
+      pf[0] = F(0);
+      pf[1] = F(1);
+      pf[2] = F(2);
+      pb[0] = cp.u;
+      pb[1] = cp.v;
+      pb[2] = cp.w;
       fp += F;
     }
     real_t* sf = &self_f_[3 * static_cast<size_t>(s)];
-    sf[0] = fp(0); sf[1] = fp(1); sf[2] = fp(2);
+    sf[0] = fp(0);
+    sf[1] = fp(1);
+    sf[2] = fp(2);
   };
   if (nowait) {
 #pragma omp for schedule(static) nowait

@@ -15,8 +15,8 @@
 //    topologically close (the face contains a 1-ring neighbour of s) is excluded for the whole
 //    run; otherwise a coarse or sliver surface would be pushed apart at t = 0.
 //  * penalty, r = |q - p| < hc = hc_factor a: f = k (r - hc) (q - p)/r with spring stiffness
-//    k = min(kc a^2 / hc, m_min / (4 dt^2)) (the first is model.md's kc a^2 (r-hc)/hc), kc = kc_factor K, m_min the smallest lumped mass of
-//    the four nodes involved (explicit stability bound of the penalty spring); f mirrored
+//    k = min(kc a^2 / hc, m_min / (4 dt^2)) (the first is model.md's kc a^2 (r-hc)/hc), kc = kc_factor K, m_min the
+//    smallest lumped mass of the four nodes involved (explicit stability bound of the penalty spring); f mirrored
 //    through the triangle plane when it points against the triangle's outward normal; p gets
 //    +f, the triangle's corners -u f, -v f, -w f.
 //  * core gating: vertices with gr = 0 (core) do not collide (references do the same).
@@ -35,9 +35,9 @@ namespace cf {
 
 struct ContactParams {
   bool enabled = true;
-  real_t hs_factor = 0.6;   ///< proximity radius hs = hs_factor * a
-  real_t hc_factor = 0.2;   ///< contact distance hc = hc_factor * a
-  real_t kc_factor = 10.0;  ///< penalty modulus kc = kc_factor * K
+  real_t hs_factor = 0.6;          ///< proximity radius hs = hs_factor * a
+  real_t hc_factor = 0.2;          ///< contact distance hc = hc_factor * a
+  real_t kc_factor = 10.0;         ///< penalty modulus kc = kc_factor * K
   bool gate_by_core = true;        ///< skip vertices whose gr == 0
   bool exclude_rest_pairs = true;  ///< see header
   bool midplane = false;
@@ -80,8 +80,8 @@ class ContactState {
   // ---- called from inside an OpenMP parallel region (orphaned `omp for`, barrier at end) ----
   /// Per-pair penalty forces. x #N x 3, vn0 #N grown reference nodal volume, gr #N core mask.
   /// nowait: no barrier at the end (the caller has one before reading the pair slots).
-  void compute_pair_forces_for_surf_verts(const real_t* x, const real_t* vn0, const real_t* gr, real_t rho,
-                                          real_t K, real_t dt, bool nowait = false);
+  void compute_pair_forces_for_surf_verts(const real_t* x, const real_t* vn0, const real_t* gr, real_t rho, real_t K,
+                                          real_t dt, bool nowait = false);
   /// Sums the pair forces of each surface vertex (own + corner roles) and the midplane force,
   /// adds them to f (#N x 3).
   void add_forces_for_surf_verts(const real_t* x, real_t K, real_t* f);
@@ -101,16 +101,16 @@ class ContactState {
 
   ContactParams params_;
   real_t a_ = 0, hs_ = 0, hc_ = 0;
-  std::vector<index_t> surf_to_node_;  // #S
-  std::vector<index_t> faces_;         // #F x 3
-  std::vector<signed char> side_;      // #S midplane side at rest (+1 / -1)
+  std::vector<index_t> surf_to_node_;            // #S
+  std::vector<index_t> faces_;                   // #F x 3
+  std::vector<signed char> side_;                // #S midplane side at rest (+1 / -1)
   std::vector<index_t> excl_begin_, excl_face_;  // CSR #S+1, rest-pair exclusions (sorted)
   std::vector<index_t> pair_begin_, pair_face_;  // CSR #S+1, proximity lists (sorted)
   std::vector<index_t> tr_begin_, tr_entry_;     // CSR #S+1, entries 3*pair + corner
-  std::vector<real_t> pair_f_;     // #pairs x 3 force on the vertex (0 when inactive)
-  std::vector<real_t> pair_bary_;  // #pairs x 3 (u, v, w)
-  std::vector<real_t> self_f_;     // #S x 3
-  std::vector<real_t> x_at_rebuild_;  // #S x 3
+  std::vector<real_t> pair_f_;                   // #pairs x 3 force on the vertex (0 when inactive)
+  std::vector<real_t> pair_bary_;                // #pairs x 3 (u, v, w)
+  std::vector<real_t> self_f_;                   // #S x 3
+  std::vector<real_t> x_at_rebuild_;             // #S x 3
   index_t rebuilds_ = 0;
 };
 

@@ -23,15 +23,15 @@ enum ElemScatterMode : int { kScatterDirect = 0, kScatterAtomic = 1 };
 
 /// Element arrays (schedule order; layouts as in solver.hpp).
 struct ElemArrays {
-  const index_t* tets;   ///< T x 4
-  const real_t* a0inv;   ///< 9 x T component-major
-  const real_t* v0;      ///< T
-  const real_t* nrm;     ///< 3 x T component-major
-  const real_t* ybar;    ///< T
-  const real_t* grbar;   ///< T
-  real_t* g;             ///< T, written by the volume kernel
-  real_t* gm;            ///< T, written by the volume kernel
-  std::size_t T;         ///< number of tets (component stride)
+  const index_t* tets;  ///< T x 4
+  const real_t* a0inv;  ///< 9 x T component-major
+  const real_t* v0;     ///< T
+  const real_t* nrm;    ///< 3 x T component-major
+  const real_t* ybar;   ///< T
+  const real_t* grbar;  ///< T
+  real_t* g;            ///< T, written by the volume kernel
+  real_t* gm;           ///< T, written by the volume kernel
+  std::size_t T;        ///< number of tets (component stride)
 };
 
 /// Scalars of one evaluation.
@@ -45,7 +45,7 @@ struct ElemScalars {
 
 /// Forces of one degenerate/inverted tet (SVD branch). A: current edge matrix, Ai: A0^-1,
 /// n: growth normal; writes out12 = [f0 f1 f2 f3] (12 values, node-major).
-void inverted_forces_for_elem(const Mat3& A, const Mat3& Ai, const Vec3& n, real_t g, real_t gm, real_t v0,
-                              real_t Ja, const ElemScalars& s, real_t* out12);
+void inverted_forces_for_elem(const Mat3& A, const Mat3& Ai, const Vec3& n, real_t g, real_t gm, real_t v0, real_t Ja,
+                              const ElemScalars& s, real_t* out12);
 
 }  // namespace cf

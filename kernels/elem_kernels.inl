@@ -6,8 +6,8 @@
 ///   vn0[i] += V0g_e / 4     (V0g = det G V0, det G = g^2 or g^3 when isotropic)
 /// and g_e, gm_e written to E.g, E.gm.  x: #N x 3.
 template <int M>
-inline void volumes_for_elem_batch(const ElemArrays& E, const real_t* x, index_t e0, index_t nb,
-                                   const ElemScalars& s, real_t* vn, real_t* vn0) {
+inline void volumes_for_elem_batch(const ElemArrays& E, const real_t* x, index_t e0, index_t nb, const ElemScalars& s,
+                                   real_t* vn, real_t* vn0) {
   alignas(64) real_t X[12][kElemBatch];
   alignas(64) real_t ov[kElemBatch], ov0[kElemBatch];
   const index_t* tt = E.tets + 4 * static_cast<std::size_t>(e0);
@@ -141,7 +141,7 @@ inline void forces_for_elem_batch(const ElemArrays& E, const real_t* x, const re
     const real_t y = inv_cbrt_vec(Js);
     const real_t trB = B00 + B11 + B22 + 3.0 * e2;
     const real_t mu = muw + (mug - muw) * gmm[k];
-    const real_t c1 = mu * y * y;                               // mu J^{-2/3}
+    const real_t c1 = mu * y * y;                                                // mu J^{-2/3}
     const real_t cc = K * (Ja[k] - 1.0) - c1 * trB * (y * y * y) * (1.0 / 3.0);  // coefficient of cof F (y^3 = 1/J)
     const real_t P00 = c1 * F00 + cc * C00, P01 = c1 * F01 + cc * C01, P02 = c1 * F02 + cc * C02;
     const real_t P10 = c1 * F10 + cc * C10, P11 = c1 * F11 + cc * C11, P12 = c1 * F12 + cc * C12;

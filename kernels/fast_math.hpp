@@ -59,8 +59,8 @@ inline real_t inv_cbrt_vec(real_t x) {
   // (the division by 3 goes through double so that AVX-512DQ can vectorise it; any guess
   // within 10% converges)
   // (signed conversions: bits of a positive double are < 2^63)
-  bits = 0x553EF0FF289DD796ULL -
-         static_cast<std::uint64_t>(static_cast<std::int64_t>(static_cast<real_t>(static_cast<std::int64_t>(bits)) * (1.0 / 3.0)));
+  bits = 0x553EF0FF289DD796ULL - static_cast<std::uint64_t>(static_cast<std::int64_t>(
+                                     static_cast<real_t>(static_cast<std::int64_t>(bits)) * (1.0 / 3.0)));
   real_t y;
   std::memcpy(&y, &bits, sizeof y);
   constexpr real_t kThird = 1.0 / 3.0;

@@ -62,13 +62,23 @@ inline void signed_svd(const Mat3& F, Mat3& U, Vec3& s, Mat3& V) {
   const Vec3 sv = svd.singularValues();  // descending, >= 0
   Mat3 Uf = svd.matrixU(), Vf = svd.matrixV();
   // Reorder so index 0 is the smallest.
-  U.col(0) = Uf.col(2); U.col(1) = Uf.col(1); U.col(2) = Uf.col(0);
-  V.col(0) = Vf.col(2); V.col(1) = Vf.col(1); V.col(2) = Vf.col(0);
+  U.col(0) = Uf.col(2);
+  U.col(1) = Uf.col(1);
+  U.col(2) = Uf.col(0);
+  V.col(0) = Vf.col(2);
+  V.col(1) = Vf.col(1);
+  V.col(2) = Vf.col(0);
   s = Vec3(sv(2), sv(1), sv(0));
   // Swapping columns 0 and 2 flips both determinants together: fix each to +1 by negating
   // its column 0 and the smallest singular value.
-  if (U.determinant() < 0) { U.col(0) = -U.col(0); s(0) = -s(0); }
-  if (V.determinant() < 0) { V.col(0) = -V.col(0); s(0) = -s(0); }
+  if (U.determinant() < 0) {
+    U.col(0) = -U.col(0);
+    s(0) = -s(0);
+  }
+  if (V.determinant() < 0) {
+    V.col(0) = -V.col(0);
+    s(0) = -s(0);
+  }
 }
 
 struct NeoHookean {

@@ -8,11 +8,16 @@ namespace cf {
 
 const char* scatter_variant_name(ScatterVariant v) {
   switch (v) {
-    case ScatterVariant::BlockColoured: return "block";
-    case ScatterVariant::ElementColoured: return "element";
-    case ScatterVariant::Atomic: return "atomic";
-    case ScatterVariant::ThreadBuffers: return "thread-buffers";
-    case ScatterVariant::Serial: return "serial";
+    case ScatterVariant::BlockColoured:
+      return "block";
+    case ScatterVariant::ElementColoured:
+      return "element";
+    case ScatterVariant::Atomic:
+      return "atomic";
+    case ScatterVariant::ThreadBuffers:
+      return "thread-buffers";
+    case ScatterVariant::Serial:
+      return "serial";
   }
   return "?";
 }
@@ -92,8 +97,7 @@ ElemSchedule build_block_colour_schedule_for_elems(const std::vector<index_t>& t
   return s;
 }
 
-ElemSchedule build_elem_colour_schedule_for_elems(const std::vector<index_t>& tets, index_t num_nodes,
-                                                  index_t chunk) {
+ElemSchedule build_elem_colour_schedule_for_elems(const std::vector<index_t>& tets, index_t num_nodes, index_t chunk) {
   if (chunk <= 0) throw std::invalid_argument("chunk must be positive");
   const index_t nt = static_cast<index_t>(tets.size() / 4);
   auto colour = greedy_colour(nt, num_nodes, [&](index_t e, auto&& f) {
@@ -102,8 +106,9 @@ ElemSchedule build_elem_colour_schedule_for_elems(const std::vector<index_t>& te
   ElemSchedule s;
   s.perm.resize(static_cast<size_t>(nt));
   std::iota(s.perm.begin(), s.perm.end(), 0);
-  std::stable_sort(s.perm.begin(), s.perm.end(),
-                   [&](index_t a, index_t b) { return colour[static_cast<size_t>(a)] < colour[static_cast<size_t>(b)]; });
+  std::stable_sort(s.perm.begin(), s.perm.end(), [&](index_t a, index_t b) {
+    return colour[static_cast<size_t>(a)] < colour[static_cast<size_t>(b)];
+  });
   std::vector<index_t> block_colour;
   index_t k = 0;
   while (k < nt) {

@@ -54,8 +54,7 @@ ElemSchedule build_block_colour_schedule_for_elems(const std::vector<index_t>& t
 
 /// Greedy element colouring in tet order (no two tets of a colour share a node); perm sorts
 /// the tets by colour (stable), and every colour is cut into blocks of `chunk` tets.
-ElemSchedule build_elem_colour_schedule_for_elems(const std::vector<index_t>& tets, index_t num_nodes,
-                                                  index_t chunk);
+ElemSchedule build_elem_colour_schedule_for_elems(const std::vector<index_t>& tets, index_t num_nodes, index_t chunk);
 
 /// One colour holding blocks of `block_size` contiguous tets (atomic / thread-buffer / serial).
 ElemSchedule build_uncoloured_schedule_for_elems(index_t num_tets, index_t block_size);

@@ -31,7 +31,8 @@ GrowthSolver::GrowthSolver(const SolverMesh& m, const SolverParams& params) : p_
   if (m.depth.size() != N || m.gr.size() != N || m.node_normal.size() != 3 * N)
     throw std::invalid_argument("solver mesh: depth, gr (#N) and node_normal (#N x 3) must match the node count");
   for (index_t i : m.tets)
-    if (i < 0 || i >= nn_) throw std::invalid_argument("solver mesh: tet node index out of range: " + std::to_string(i));
+    if (i < 0 || i >= nn_)
+      throw std::invalid_argument("solver mesh: tet node index out of range: " + std::to_string(i));
   if (!(p_.rho > 0) || !(p_.law.K > 0) || !(p_.a > 0) || !(p_.law.eps > 0) || p_.gamma < 0)
     throw std::invalid_argument("solver parameters: rho, K, a, eps must be > 0 and gamma >= 0");
 
@@ -62,7 +63,8 @@ GrowthSolver::GrowthSolver(const SolverMesh& m, const SolverParams& params) : p_
     for (int a = 0; a < 4; ++a) {
       const index_t n = m.tets[4 * e + static_cast<size_t>(a)];
       tets_[4 * k + static_cast<size_t>(a)] = n;
-      X[a] = Vec3(m.x0[3 * static_cast<size_t>(n)], m.x0[3 * static_cast<size_t>(n) + 1], m.x0[3 * static_cast<size_t>(n) + 2]);
+      X[a] = Vec3(m.x0[3 * static_cast<size_t>(n)], m.x0[3 * static_cast<size_t>(n) + 1],
+                  m.x0[3 * static_cast<size_t>(n) + 2]);
       const Vec3 nn(m.node_normal[3 * static_cast<size_t>(n)], m.node_normal[3 * static_cast<size_t>(n) + 1],
                     m.node_normal[3 * static_cast<size_t>(n) + 2]);
       if (nfirst.squaredNorm() == 0) nfirst = nn;
@@ -112,8 +114,8 @@ GrowthSolver::GrowthSolver(const SolverMesh& m, const SolverParams& params) : p_
 
 // ------------------------------------------------------------------ element batch kernels
 
-void inverted_forces_for_elem(const Mat3& A, const Mat3& Ai, const Vec3& n, real_t g, real_t gm, real_t v0,
-                              real_t Ja, const ElemScalars& s, real_t* out12) {
+void inverted_forces_for_elem(const Mat3& A, const Mat3& Ai, const Vec3& n, real_t g, real_t gm, real_t v0, real_t Ja,
+                              const ElemScalars& s, real_t* out12) {
   const real_t gn = 1.0 + s.iso * (g - 1.0);
   const Mat3 Ginv = (1.0 / g) * Mat3::Identity() + (1.0 / gn - 1.0 / g) * n * n.transpose();
   const Mat3 Mm = Ai * Ginv;
@@ -161,8 +163,7 @@ namespace kavx512 {
 namespace {
 bool cpu_has_avx512() {
   __builtin_cpu_init();
-  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
-         __builtin_cpu_supports("avx512vl");
+  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl");
 }
 bool cpu_has_avx2() {
   __builtin_cpu_init();
@@ -173,26 +174,36 @@ bool cpu_has_avx2() {
 template <int M>
 void volumes_batch_m(int isa, const ElemArrays& E, const real_t* x, index_t e0, index_t nb, const ElemScalars& s,
                      real_t* vn, real_t* vn0) {
-  if (isa == 2) kavx512::volumes_for_elem_batch<M>(E, x, e0, nb, s, vn, vn0);
-  else if (isa == 1) kavx2::volumes_for_elem_batch<M>(E, x, e0, nb, s, vn, vn0);
-  else kbase::volumes_for_elem_batch<M>(E, x, e0, nb, s, vn, vn0);
+  if (isa == 2)
+    kavx512::volumes_for_elem_batch<M>(E, x, e0, nb, s, vn, vn0);
+  else if (isa == 1)
+    kavx2::volumes_for_elem_batch<M>(E, x, e0, nb, s, vn, vn0);
+  else
+    kbase::volumes_for_elem_batch<M>(E, x, e0, nb, s, vn, vn0);
 }
 template <int M>
 void forces_batch_m(int isa, const ElemArrays& E, const real_t* x, const real_t* jn, index_t e0, index_t nb,
                     const ElemScalars& s, real_t* f, index_t* inv, index_t* deg) {
-  if (isa == 2) kavx512::forces_for_elem_batch<M>(E, x, jn, e0, nb, s, f, inv, deg);
-  else if (isa == 1) kavx2::forces_for_elem_batch<M>(E, x, jn, e0, nb, s, f, inv, deg);
-  else kbase::forces_for_elem_batch<M>(E, x, jn, e0, nb, s, f, inv, deg);
+  if (isa == 2)
+    kavx512::forces_for_elem_batch<M>(E, x, jn, e0, nb, s, f, inv, deg);
+  else if (isa == 1)
+    kavx2::forces_for_elem_batch<M>(E, x, jn, e0, nb, s, f, inv, deg);
+  else
+    kbase::forces_for_elem_batch<M>(E, x, jn, e0, nb, s, f, inv, deg);
 }
 void volumes_batch(int isa, int mode, const ElemArrays& E, const real_t* x, index_t e0, index_t nb,
                    const ElemScalars& s, real_t* vn, real_t* vn0) {
-  if (mode == kScatterAtomic) volumes_batch_m<kScatterAtomic>(isa, E, x, e0, nb, s, vn, vn0);
-  else volumes_batch_m<kScatterDirect>(isa, E, x, e0, nb, s, vn, vn0);
+  if (mode == kScatterAtomic)
+    volumes_batch_m<kScatterAtomic>(isa, E, x, e0, nb, s, vn, vn0);
+  else
+    volumes_batch_m<kScatterDirect>(isa, E, x, e0, nb, s, vn, vn0);
 }
 void forces_batch(int isa, int mode, const ElemArrays& E, const real_t* x, const real_t* jn, index_t e0, index_t nb,
                   const ElemScalars& s, real_t* f, index_t* inv, index_t* deg) {
-  if (mode == kScatterAtomic) forces_batch_m<kScatterAtomic>(isa, E, x, jn, e0, nb, s, f, inv, deg);
-  else forces_batch_m<kScatterDirect>(isa, E, x, jn, e0, nb, s, f, inv, deg);
+  if (mode == kScatterAtomic)
+    forces_batch_m<kScatterAtomic>(isa, E, x, jn, e0, nb, s, f, inv, deg);
+  else
+    forces_batch_m<kScatterDirect>(isa, E, x, jn, e0, nb, s, f, inv, deg);
 }
 /// Length of the batch starting at e: at most kBatch tets, never past `end`.
 inline index_t batch_len(index_t e, index_t end) { return std::min<index_t>(kBatch, end - e); }
@@ -207,9 +218,9 @@ int GrowthSolver::threads_for_run() const {
 }
 
 void GrowthSolver::run_step_region(bool update) {
-  const int mode = p_.scatter == ScatterVariant::Atomic ? kAtomic
+  const int mode = p_.scatter == ScatterVariant::Atomic          ? kAtomic
                    : p_.scatter == ScatterVariant::ThreadBuffers ? kThreadBuf
-                                                                  : kDirect;
+                                                                 : kDirect;
   const int nthreads = threads_for_run();
   const size_t N = static_cast<size_t>(nn_);
   if (mode == kThreadBuf && tbuf_threads_ != nthreads) {
@@ -223,11 +234,17 @@ void GrowthSolver::run_step_region(bool update) {
   std::fill(blk_inv_.begin(), blk_inv_.end(), 0);
   std::fill(blk_deg_.begin(), blk_deg_.end(), 0);
 
-  const ElemScalars sc{p_.growth.alpha(t_), 1.0 / p_.growth.H(t_), p_.growth.sharpness,
-                       p_.growth_mode == GrowthMode::Isotropic ? 1.0 : 0.0, p_.law.K, p_.law.eps, p_.mu_gray,
+  const ElemScalars sc{p_.growth.alpha(t_),
+                       1.0 / p_.growth.H(t_),
+                       p_.growth.sharpness,
+                       p_.growth_mode == GrowthMode::Isotropic ? 1.0 : 0.0,
+                       p_.law.K,
+                       p_.law.eps,
+                       p_.mu_gray,
                        p_.mu_white};
-  const ElemArrays EA{tets_.data(), a0inv_.data(), v0_.data(), nrm_.data(), ybar_.data(), grbar_.data(),
-                      g_.data(), gm_.data(), static_cast<size_t>(nt_)};
+  const ElemArrays EA{tets_.data(), a0inv_.data(), v0_.data(),
+                      nrm_.data(),  ybar_.data(),  grbar_.data(),
+                      g_.data(),    gm_.data(),    static_cast<size_t>(nt_)};
   const real_t* xp = x_.data();
   const int isa = isa_;
   const real_t dt = dt_, rho = p_.rho, gamma = p_.gamma;
@@ -341,7 +358,8 @@ void GrowthSolver::run_step_region(bool update) {
       for (index_t i = 0; i < nn_; ++i)
         for (int d = 0; d < 3; ++d) {
           real_t a = 0;
-          for (int t = 0; t < nthr; ++t) a += tbuf_[static_cast<size_t>(t) * 5 * N + 2 * N + 3 * static_cast<size_t>(i) + d];
+          for (int t = 0; t < nthr; ++t)
+            a += tbuf_[static_cast<size_t>(t) * 5 * N + 2 * N + 3 * static_cast<size_t>(i) + d];
           fw[3 * static_cast<size_t>(i) + d] = a;
         }
     }
@@ -463,7 +481,8 @@ real_t GrowthSolver::elastic_energy() {
 #pragma omp parallel for schedule(static) num_threads(threads_for_run())
   for (index_t b = 0; b < sched_.num_blocks(); ++b) {
     real_t sum = 0;
-    for (index_t k = sched_.block_begin[static_cast<size_t>(b)]; k < sched_.block_begin[static_cast<size_t>(b) + 1]; ++k) {
+    for (index_t k = sched_.block_begin[static_cast<size_t>(b)]; k < sched_.block_begin[static_cast<size_t>(b) + 1];
+         ++k) {
       const size_t e = static_cast<size_t>(k);
       Vec3 X[4];
       for (int a = 0; a < 4; ++a) {
@@ -495,7 +514,8 @@ real_t GrowthSolver::kinetic_energy() const {
   real_t E = 0;
   for (index_t i = 0; i < nn_; ++i) {
     const size_t I = static_cast<size_t>(i);
-    E += 0.5 * p_.rho * vn0_[cur_][I] * (v_[3 * I] * v_[3 * I] + v_[3 * I + 1] * v_[3 * I + 1] + v_[3 * I + 2] * v_[3 * I + 2]);
+    E += 0.5 * p_.rho * vn0_[cur_][I] *
+         (v_[3 * I] * v_[3 * I] + v_[3 * I + 1] * v_[3 * I + 1] + v_[3 * I + 2] * v_[3 * I + 2]);
   }
   return E;
 }
@@ -532,7 +552,7 @@ StableStepReport GrowthSolver::stable_step() const {
 
 size64_t estimate_solver_bytes(index_t nodes, index_t tets, index_t surface_vertices) {
   const double T = tets, N = nodes, S = surface_vertices;
-  const double elem = (16 + 72 + 8 + 24 + 16 + 16 + 4) * T;  // ids, A0^-1, V0, n, ybar/grbar, g/gm, perm
+  const double elem = (16 + 72 + 8 + 24 + 16 + 16 + 4) * T;           // ids, A0^-1, V0, n, ybar/grbar, g/gm, perm
   const double sched = 4 * (T / 2048 + 1) + 8 * (T / 2048 + 1) + 64;  // block starts, counters, colours
   const double node = 144 * N;
   const double contact = S > 0 ? 89 * S + 64 * kEstimatedPairsPerSurfVert * S : 0;
@@ -541,9 +561,10 @@ size64_t estimate_solver_bytes(index_t nodes, index_t tets, index_t surface_vert
 
 size64_t GrowthSolver::state_bytes() const {
   auto v = [](const auto& c) { return static_cast<size64_t>(c.size() * sizeof(c[0])); };
-  return v(tets_) + v(a0inv_) + v(v0_) + v(nrm_) + v(ybar_) + v(grbar_) + v(g_) + v(gm_) + v(x_) + v(v_) + v(f_[0]) + v(f_[1]) + v(vn_[0]) + v(vn_[1]) + v(vn0_[0]) +
-         v(vn0_[1]) + v(jn_) + v(gr_) + v(blk_inv_) + v(blk_deg_) + v(tbuf_) + v(sched_.perm) +
-         v(sched_.block_begin) + v(sched_.colour_begin) + v(sched_.colour_blocks) + contact_.bytes();
+  return v(tets_) + v(a0inv_) + v(v0_) + v(nrm_) + v(ybar_) + v(grbar_) + v(g_) + v(gm_) + v(x_) + v(v_) + v(f_[0]) +
+         v(f_[1]) + v(vn_[0]) + v(vn_[1]) + v(vn0_[0]) + v(vn0_[1]) + v(jn_) + v(gr_) + v(blk_inv_) + v(blk_deg_) +
+         v(tbuf_) + v(sched_.perm) + v(sched_.block_begin) + v(sched_.colour_begin) + v(sched_.colour_blocks) +
+         contact_.bytes();
 }
 
 }  // namespace cf

@@ -69,22 +69,22 @@ struct SolverParams {
 
 /// Kernel-side input (host/sim fills it from a validated, normalised, reordered TetMesh).
 struct SolverMesh {
-  std::vector<real_t> x0;           ///< #N x 3 rest positions (row-major)
-  std::vector<index_t> tets;        ///< #T x 4, positive signed volume
-  std::vector<real_t> depth;        ///< #N  y_i distance to the surface
-  std::vector<real_t> gr;           ///< #N  core mask in [0, 1]
-  std::vector<real_t> node_normal;  ///< #N x 3  N0[csn_i], unit outward normal of the nearest surface vertex
+  std::vector<real_t> x0;             ///< #N x 3 rest positions (row-major)
+  std::vector<index_t> tets;          ///< #T x 4, positive signed volume
+  std::vector<real_t> depth;          ///< #N  y_i distance to the surface
+  std::vector<real_t> gr;             ///< #N  core mask in [0, 1]
+  std::vector<real_t> node_normal;    ///< #N x 3  N0[csn_i], unit outward normal of the nearest surface vertex
   std::vector<index_t> surf_to_node;  ///< #S  volume node of each surface vertex
   std::vector<index_t> surf_faces;    ///< #F x 3 surface-vertex ids, outward (ccw from outside)
 };
 
 /// Counters of the last force evaluation / step.
 struct StepStats {
-  index_t inverted = 0;     ///< tets with det F <= 0
-  index_t degenerate = 0;   ///< tets in the invertible (SVD) branch (includes inverted)
-  index_t nonfinite = 0;    ///< nodes whose x or v is NaN/Inf after the update
-  real_t max_speed = 0;     ///< max |v|
-  real_t min_nodal_J = 0;   ///< min Vn/Vn0 (<= 0: nodal volume inverted)
+  index_t inverted = 0;    ///< tets with det F <= 0
+  index_t degenerate = 0;  ///< tets in the invertible (SVD) branch (includes inverted)
+  index_t nonfinite = 0;   ///< nodes whose x or v is NaN/Inf after the update
+  real_t max_speed = 0;    ///< max |v|
+  real_t min_nodal_J = 0;  ///< min Vn/Vn0 (<= 0: nodal volume inverted)
   bool contact_rebuilt = false;
 };
 
@@ -130,8 +130,8 @@ class GrowthSolver {
   real_t time() const { return t_; }
   std::int64_t step_count() const { return steps_; }
   real_t dt() const { return dt_; }
-  const std::vector<real_t>& x() const { return x_; }   ///< #N x 3
-  const std::vector<real_t>& v() const { return v_; }   ///< #N x 3
+  const std::vector<real_t>& x() const { return x_; }        ///< #N x 3
+  const std::vector<real_t>& v() const { return v_; }        ///< #N x 3
   const std::vector<real_t>& f() const { return f_[cur_]; }  ///< #N x 3, last evaluation
   const std::vector<real_t>& nodal_J() const { return jn_; }
   const std::vector<real_t>& nodal_volume0() const { return vn0_[cur_]; }  ///< grown reference Vn0

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # README command 2: install, build, and run the whole test suite with OMP_NUM_THREADS=2.
 # CI (.ci/run) runs exactly this. Stages, in order (each prints its wall time):
+#   format   every C++ source is clang-formatted (scripts/check-format.sh; seconds);
 #   release  release build (scripts/setup.sh), every test: fast and slow labels, CLI scripts,
 #            benchmark smoke tests;
 #   asan     AddressSanitizer + UndefinedBehaviorSanitizer build (preset asan: GCC, -O1, no
@@ -15,13 +16,13 @@
 #   fuzz     libFuzzer: every reader's target (scripts/run-fuzz.sh) for
 #            CORTEXFOLD_FUZZ_SECONDS (default 20) s, two at a time; any crash fails.
 # Environment:
-#   CORTEXFOLD_SANITIZERS=0        only the release stage (quick local runs);
+#   CORTEXFOLD_SANITIZERS=0        only the format and release stages (quick local runs);
 #   CORTEXFOLD_STAGES="asan fuzz"  exactly these stages (dependencies are always installed).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export OMP_NUM_THREADS=2
-stages="${CORTEXFOLD_STAGES:-release asan tsan fuzz}"
-if [ "${CORTEXFOLD_SANITIZERS:-1}" = 0 ]; then stages="release"; fi
+stages="${CORTEXFOLD_STAGES:-format release asan tsan fuzz}"
+if [ "${CORTEXFOLD_SANITIZERS:-1}" = 0 ]; then stages="format release"; fi
 stage() { echo "=== $1 ($(date -u +%H:%M:%S))"; }
 has() { [[ " $stages " == *" $1 "* ]]; }
 t0=$(date +%s)
@@ -31,6 +32,14 @@ lap() {  # name, start time
   echo "=== $1: $s s"
   summary+="$(printf '  %-34s %5d s' "$1" "$s")"$'\n'
 }
+
+if has format; then
+  t=$(date +%s)
+  stage "format"
+  bash scripts/install-deps.sh
+  bash scripts/check-format.sh
+  lap "format" "$t"
+fi
 
 if has release; then
   t=$(date +%s)

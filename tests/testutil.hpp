@@ -46,9 +46,9 @@ inline std::filesystem::path scratch_dir(const std::string& name) {
 }  // namespace cf::test
 
 /// Skips the current test with a clear message when a shared data file is absent.
-#define CF_REQUIRE_SHARED(var, name)                                                         \
-  const std::string var = ::cf::test::shared_file(name);                                     \
-  if (var.empty()) {                                                                         \
-    GTEST_SKIP() << "../shared/data/" << (name)                                               \
+#define CF_REQUIRE_SHARED(var, name)                                                           \
+  const std::string var = ::cf::test::shared_file(name);                                       \
+  if (var.empty()) {                                                                           \
+    GTEST_SKIP() << "../shared/data/" << (name)                                                \
                  << " is absent (set CORTEXFOLD_SHARED_DIR to the shared folder to run this)"; \
   }

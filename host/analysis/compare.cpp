@@ -3,8 +3,8 @@
 #include <omp.h>
 
 #include <chrono>
-#include <exception>
 #include <cmath>
+#include <exception>
 #include <limits>
 
 #include "host/analysis/smoothing.hpp"
@@ -33,9 +33,12 @@ class Stopwatch {
 
 std::string to_string(TextureKind t) {
   switch (t) {
-    case TextureKind::A1: return "A1";
-    case TextureKind::A1Curvature: return "A1curv";
-    case TextureKind::A2: return "A2";
+    case TextureKind::A1:
+      return "A1";
+    case TextureKind::A1Curvature:
+      return "A1curv";
+    case TextureKind::A2:
+      return "A2";
   }
   return "?";
 }

@@ -62,8 +62,7 @@ struct CompareOptions {
 /// Wall-clock seconds per phase (informational; never asserted). With `overlapped`, smoothing
 /// + shape ran at the same time as eigen (wall time of the pair = the larger of the two).
 struct PhaseTimes {
-  double check = 0, operators = 0, textures = 0, smoothing = 0, eigen = 0, selection = 0, map = 0,
-         shape = 0;
+  double check = 0, operators = 0, textures = 0, smoothing = 0, eigen = 0, selection = 0, map = 0, shape = 0;
   bool overlapped = false;
 };
 
@@ -78,10 +77,10 @@ struct SurfaceAnalysis {
   Eigen::VectorXd vertex_area;   ///< #V lumped areas (weights of the area-weighted Pearson)
   EigenResult eig;
   Selection selection;
-  MatX3r sphere;                 ///< #V x 3 (empty unless selection OK)
+  MatX3r sphere;  ///< #V x 3 (empty unless selection OK)
   MapQuality quality;
   bool gate_passed = false;
-  std::string status;            ///< "OK", "EIGEN", "NODAL", "GATE"
+  std::string status;  ///< "OK", "EIGEN", "NODAL", "GATE"
   PhaseTimes times;
 };
 
@@ -91,9 +90,9 @@ SurfaceAnalysis analyze_surface(const SurfaceMesh& s, const CompareOptions& opt,
 
 struct CompareResult {
   SurfaceAnalysis a, b;
-  real_t smooth_time = 0;     ///< T actually used (length^2)
-  Eigen::VectorXd a_on_b;     ///< #V_B: A's texture resampled at B's sphere-map vertices
-  Eigen::VectorXd b_on_a;     ///< #V_A
+  real_t smooth_time = 0;  ///< T actually used (length^2)
+  Eigen::VectorXd a_on_b;  ///< #V_B: A's texture resampled at B's sphere-map vertices
+  Eigen::VectorXd b_on_a;  ///< #V_A
   ResampleStats stats_ab, stats_ba;
   Correlation r_ab, r_ab_weighted;  ///< corr(a_on_b, B's texture), weights = B's vertex areas
   Correlation r_ba, r_ba_weighted;  ///< corr(b_on_a, A's texture), weights = A's vertex areas

@@ -13,9 +13,9 @@
 namespace cf::analysis {
 
 struct ConvexHull {
-  MatX3i F;         ///< #H x 3 triangles indexing the input points, outward
-  real_t area = 0;  ///< total hull area
-  real_t volume = 0;///< enclosed volume
+  MatX3i F;           ///< #H x 3 triangles indexing the input points, outward
+  real_t area = 0;    ///< total hull area
+  real_t volume = 0;  ///< enclosed volume
 };
 
 /// P: #P x 3 points. Throws DataError "degenerate-points" when they are coplanar (no 3-D hull)
@@ -26,7 +26,7 @@ ConvexHull convex_hull(const MatX3r& P);
 /// convex surface, > 1 when folded) of a closed outward surface.
 struct GlobalShape {
   real_t area = 0;
-  real_t volume = 0;       ///< divergence theorem, sum_f V0.(V1 x V2)/6
+  real_t volume = 0;  ///< divergence theorem, sum_f V0.(V1 x V2)/6
   real_t hull_area = 0;
   real_t hull_volume = 0;
   real_t gyrification_index = 0;

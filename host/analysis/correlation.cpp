@@ -46,8 +46,7 @@ Correlation pearson(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref
   return finish(sxy, sxx, syy);
 }
 
-Correlation pearson_weighted(const Eigen::Ref<const Eigen::VectorXd>& x,
-                             const Eigen::Ref<const Eigen::VectorXd>& y,
+Correlation pearson_weighted(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& y,
                              const Eigen::Ref<const Eigen::VectorXd>& w) {
   const Eigen::Index n = x.size();
   if (n != y.size() || n != w.size() || n < 2) return size_error();

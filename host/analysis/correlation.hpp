@@ -18,8 +18,7 @@ struct Correlation {
 Correlation pearson(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& y);
 
 /// w: #V non-negative weights with positive sum.
-Correlation pearson_weighted(const Eigen::Ref<const Eigen::VectorXd>& x,
-                             const Eigen::Ref<const Eigen::VectorXd>& y,
+Correlation pearson_weighted(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& y,
                              const Eigen::Ref<const Eigen::VectorXd>& w);
 
 }  // namespace cf::analysis

@@ -1,8 +1,8 @@
 #include "host/analysis/eigensolver.hpp"
 
 #include <algorithm>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <mutex>
 #include <numbers>
@@ -15,15 +15,13 @@
 // ARPACK (Fortran 77, libarpack2): symmetric reverse-communication driver and its
 // post-processor. gfortran passes CHARACTER lengths as trailing hidden size_t arguments.
 extern "C" {
-void dsaupd_(int* ido, const char* bmat, const int* n, const char* which, const int* nev,
-             const double* tol, double* resid, const int* ncv, double* v, const int* ldv,
-             int* iparam, int* ipntr, double* workd, double* workl, const int* lworkl, int* info,
-             size_t bmat_len, size_t which_len);
-void dseupd_(const int* rvec, const char* howmny, int* select, double* d, double* z,
-             const int* ldz, const double* sigma, const char* bmat, const int* n,
-             const char* which, const int* nev, const double* tol, double* resid, const int* ncv,
-             double* v, const int* ldv, int* iparam, int* ipntr, double* workd, double* workl,
-             const int* lworkl, int* info, size_t howmny_len, size_t bmat_len, size_t which_len);
+void dsaupd_(int* ido, const char* bmat, const int* n, const char* which, const int* nev, const double* tol,
+             double* resid, const int* ncv, double* v, const int* ldv, int* iparam, int* ipntr, double* workd,
+             double* workl, const int* lworkl, int* info, size_t bmat_len, size_t which_len);
+void dseupd_(const int* rvec, const char* howmny, int* select, double* d, double* z, const int* ldz,
+             const double* sigma, const char* bmat, const int* n, const char* which, const int* nev, const double* tol,
+             double* resid, const int* ncv, double* v, const int* ldv, int* iparam, int* ipntr, double* workd,
+             double* workl, const int* lworkl, int* info, size_t howmny_len, size_t bmat_len, size_t which_len);
 }
 
 namespace cf::analysis {
@@ -35,14 +33,14 @@ std::mutex& arpack_mutex() {
 }
 }  // namespace
 
-EigenResult laplace_beltrami_eigenpairs(const SparseMatrix& K, const SparseMatrix& M,
-                                        const MatX3r& V, const EigenOptions& opt, SparseCholesky* workspace) {
+EigenResult laplace_beltrami_eigenpairs(const SparseMatrix& K, const SparseMatrix& M, const MatX3r& V,
+                                        const EigenOptions& opt, SparseCholesky* workspace) {
   const int n = static_cast<int>(K.rows());
   const int nev = opt.num_pairs;
   if (nev < 2) throw UsageError("need at least 2 eigenpairs (got " + std::to_string(nev) + ")");
   if (nev >= n - 1)
-    throw UsageError("asked for " + std::to_string(nev) + " eigenpairs of a surface with only " +
-                     std::to_string(n) + " vertices");
+    throw UsageError("asked for " + std::to_string(nev) + " eigenpairs of a surface with only " + std::to_string(n) +
+                     " vertices");
   if (!(opt.sigma < 0))
     throw UsageError("the eigen shift sigma must be < 0 (K - sigma M must be positive definite); got " +
                      std::to_string(opt.sigma));
@@ -98,8 +96,8 @@ EigenResult laplace_beltrami_eigenpairs(const SparseMatrix& K, const SparseMatri
   Eigen::VectorXd tmp(n);
   int applications = 0;
   while (true) {
-    dsaupd_(&ido, &bmat, &n, which, &nev, &tol, resid.data(), &ncv, v.data(), &ldv, iparam, ipntr,
-            workd.data(), workl.data(), &lworkl, &info, 1, 2);
+    dsaupd_(&ido, &bmat, &n, which, &nev, &tol, resid.data(), &ncv, v.data(), &ldv, iparam, ipntr, workd.data(),
+            workl.data(), &lworkl, &info, 1, 2);
     if (ido == -1 || ido == 1) {
       // y = (K - sigma M)^-1 M x; for ido = 1, M x is already at ipntr[2].
       Eigen::Map<const Eigen::VectorXd> x(&workd[ipntr[0] - 1], n);
@@ -122,12 +120,11 @@ EigenResult laplace_beltrami_eigenpairs(const SparseMatrix& K, const SparseMatri
     }
   }
   if (info < 0)
-    throw NumericalError("ARPACK dsaupd failed with info = " + std::to_string(info) +
-                         " (n = " + std::to_string(n) + ", nev = " + std::to_string(nev) +
-                         ", ncv = " + std::to_string(ncv) + ")");
+    throw NumericalError("ARPACK dsaupd failed with info = " + std::to_string(info) + " (n = " + std::to_string(n) +
+                         ", nev = " + std::to_string(nev) + ", ncv = " + std::to_string(ncv) + ")");
   if (info == 1)
-    throw NumericalError("ARPACK did not converge in " + std::to_string(opt.max_iterations) +
-                         " restarts (" + std::to_string(iparam[4]) + " of " + std::to_string(nev) +
+    throw NumericalError("ARPACK did not converge in " + std::to_string(opt.max_iterations) + " restarts (" +
+                         std::to_string(iparam[4]) + " of " + std::to_string(nev) +
                          " eigenpairs converged); raise max_iterations or loosen tol");
   res.iterations = iparam[2];
   res.operator_applications = applications;
@@ -140,18 +137,15 @@ EigenResult laplace_beltrami_eigenpairs(const SparseMatrix& K, const SparseMatri
   // (ARPACK's documented aliasing), which saves #V x nev doubles.
   const double sigma = opt.sigma;
   int info2 = 0;
-  dseupd_(&rvec, &howmny, select.data(), d.data(), v.data(), &ldv, &sigma, &bmat, &n, which, &nev,
-          &tol, resid.data(), &ncv, v.data(), &ldv, iparam, ipntr, workd.data(), workl.data(),
-          &lworkl, &info2, 1, 1, 2);
-  if (info2 != 0)
-    throw NumericalError("ARPACK dseupd failed with info = " + std::to_string(info2));
+  dseupd_(&rvec, &howmny, select.data(), d.data(), v.data(), &ldv, &sigma, &bmat, &n, which, &nev, &tol, resid.data(),
+          &ncv, v.data(), &ldv, iparam, ipntr, workd.data(), workl.data(), &lworkl, &info2, 1, 1, 2);
+  if (info2 != 0) throw NumericalError("ARPACK dseupd failed with info = " + std::to_string(info2));
   chol->clear();
   workl = {};
   workd = {};
   const int nconv = iparam[4];
   if (nconv < nev)
-    throw NumericalError("ARPACK converged " + std::to_string(nconv) + " of " + std::to_string(nev) +
-                         " eigenpairs");
+    throw NumericalError("ARPACK converged " + std::to_string(nconv) + " of " + std::to_string(nev) + " eigenpairs");
 
   // Sort ascending (dseupd's order is ascending in practice; do not rely on it).
   std::vector<int> order(nev);

@@ -14,20 +14,18 @@ SurfaceMesh make_icosphere(int levels, real_t radius) {
     throw UsageError("icosphere subdivision level " + std::to_string(levels) +
                      " is outside 0..9 (level 9 already has 2.6 million vertices)");
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<Eigen::Vector3d> P = {{-1, t, 0}, {1, t, 0},  {-1, -t, 0}, {1, -t, 0},
-                                    {0, -1, t}, {0, 1, t},  {0, -1, -t}, {0, 1, -t},
-                                    {t, 0, -1}, {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<Eigen::Vector3d> P = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                                    {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
   for (auto& p : P) p.normalize();
-  std::vector<Eigen::Vector3i> T = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                                    {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                    {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                                    {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  std::vector<Eigen::Vector3i> T = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                                    {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+                                    {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
   for (int l = 0; l < levels; ++l) {
     std::unordered_map<std::uint64_t, int> mid;
     mid.reserve(T.size() * 2);
     auto midpoint = [&](int a, int b) {
-      const std::uint64_t key = (static_cast<std::uint64_t>(std::min(a, b)) << 32) |
-                                static_cast<std::uint32_t>(std::max(a, b));
+      const std::uint64_t key =
+          (static_cast<std::uint64_t>(std::min(a, b)) << 32) | static_cast<std::uint32_t>(std::max(a, b));
       auto it = mid.find(key);
       if (it != mid.end()) return it->second;
       P.push_back((P[a] + P[b]).normalized());
@@ -66,8 +64,8 @@ SurfaceMesh make_ellipsoid(int levels, real_t a, real_t b, real_t c) {
   s.V.col(0) *= a;
   s.V.col(1) *= b;
   s.V.col(2) *= c;
-  s.source = "ellipsoid(levels=" + std::to_string(levels) + ", " + std::to_string(a) + ":" +
-             std::to_string(b) + ":" + std::to_string(c) + ")";
+  s.source = "ellipsoid(levels=" + std::to_string(levels) + ", " + std::to_string(a) + ":" + std::to_string(b) + ":" +
+             std::to_string(c) + ")";
   return s;
 }
 

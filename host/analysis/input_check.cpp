@@ -43,8 +43,9 @@ SurfaceCheck check_surface(const SurfaceMesh& s, const SurfaceCheckOptions& opt)
   c.num_vertices = nv;
   c.num_faces = nf;
   if (nv == 0 || nf == 0) {
-    note(c, "empty", "the surface has " + std::to_string(nv) + " vertices and " +
-                         std::to_string(nf) + " triangles; a closed surface needs at least 4 of each");
+    note(c, "empty",
+         "the surface has " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
+             " triangles; a closed surface needs at least 4 of each");
     return c;
   }
   for (index_t v = 0; v < nv; ++v)
@@ -61,8 +62,8 @@ SurfaceCheck check_surface(const SurfaceMesh& s, const SurfaceCheckOptions& opt)
     if (!range || a == b || b == d || a == d) {
       if (c.bad_index_faces == 0)
         note(c, range ? "degenerate-triangle" : "index-range",
-             "triangle " + std::to_string(f) + " (" + std::to_string(a) + ", " + std::to_string(b) +
-                 ", " + std::to_string(d) + ")" +
+             "triangle " + std::to_string(f) + " (" + std::to_string(a) + ", " + std::to_string(b) + ", " +
+                 std::to_string(d) + ")" +
                  (range ? " repeats a vertex" : " has an index outside 0.." + std::to_string(nv - 1)));
       ++c.bad_index_faces;
       good[f] = 0;
@@ -115,13 +116,13 @@ SurfaceCheck check_surface(const SurfaceMesh& s, const SurfaceCheckOptions& opt)
       ++c.num_edges;
       if (cnt == 1) {
         if (c.boundary_edges == 0)
-          note(c, "open-surface", "edge " + edge_name(und[i]) +
-                                      " belongs to one triangle only (the surface has a hole)");
+          note(c, "open-surface",
+               "edge " + edge_name(und[i]) + " belongs to one triangle only (the surface has a hole)");
         ++c.boundary_edges;
       } else if (cnt > 2) {
         if (c.nonmanifold_edges == 0)
-          note(c, "non-manifold", "edge " + edge_name(und[i]) + " belongs to " +
-                                      std::to_string(cnt) + " triangles (must be exactly 2)");
+          note(c, "non-manifold",
+               "edge " + edge_name(und[i]) + " belongs to " + std::to_string(cnt) + " triangles (must be exactly 2)");
         ++c.nonmanifold_edges;
       }
       i = j;
@@ -157,13 +158,15 @@ SurfaceCheck check_surface(const SurfaceMesh& s, const SurfaceCheckOptions& opt)
     }
   }
   if (c.components > 1)
-    note(c, "components", "the surface has " + std::to_string(c.components) +
-                              " connected components; the analysis needs exactly one (one hemisphere "
-                              "or one brain surface per file)");
+    note(c, "components",
+         "the surface has " + std::to_string(c.components) +
+             " connected components; the analysis needs exactly one (one hemisphere "
+             "or one brain surface per file)");
   c.euler_characteristic = referenced - c.num_edges + nf;
   if (c.euler_characteristic != 2)
-    note(c, "topology", "Euler characteristic V - E + F = " + std::to_string(c.euler_characteristic) +
-                            " (a sphere-like surface has 2; handles or holes must be removed)");
+    note(c, "topology",
+         "Euler characteristic V - E + F = " + std::to_string(c.euler_characteristic) +
+             " (a sphere-like surface has 2; handles or holes must be removed)");
 
   // Areas, degeneracy, orientation.
   std::vector<double> area(static_cast<size_t>(nf));
@@ -180,9 +183,9 @@ SurfaceCheck check_surface(const SurfaceMesh& s, const SurfaceCheckOptions& opt)
   for (index_t f = 0; f < nf; ++f)
     if (!(area[f] >= thresh)) {
       if (c.degenerate_faces == 0 && opt.refuse_degenerate)
-        note(c, "degenerate-triangle", "triangle " + std::to_string(f) + " has area " +
-                                           std::to_string(area[f]) + " < " +
-                                           std::to_string(opt.degenerate_rel) + " x mean area");
+        note(c, "degenerate-triangle",
+             "triangle " + std::to_string(f) + " has area " + std::to_string(area[f]) + " < " +
+                 std::to_string(opt.degenerate_rel) + " x mean area");
       ++c.degenerate_faces;
     }
   if (c.nonfinite_vertices == 0 && !(vol > 0))
@@ -196,8 +199,8 @@ SurfaceCheck check_surface(const SurfaceMesh& s, const SurfaceCheckOptions& opt)
 SurfaceCheck require_valid_surface(const SurfaceMesh& s, const SurfaceCheckOptions& opt) {
   SurfaceCheck c = check_surface(s, opt);
   if (!c.ok())
-    throw DataError(c.kind, (s.source.empty() ? std::string("surface") : s.source) + ": " +
-                                c.first_problem + " (the analysis refuses such surfaces rather "
+    throw DataError(c.kind, (s.source.empty() ? std::string("surface") : s.source) + ": " + c.first_problem +
+                                " (the analysis refuses such surfaces rather "
                                 "than repairing them)");
   return c;
 }

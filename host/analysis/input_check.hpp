@@ -18,28 +18,28 @@ namespace cf::analysis {
 struct SurfaceCheck {
   index_t num_vertices = 0;
   index_t num_faces = 0;
-  index_t num_edges = 0;              ///< undirected
-  index_t euler_characteristic = 0;   ///< V - E + F (counts referenced vertices only)
-  index_t components = 0;             ///< connected components (vertices joined by faces)
-  index_t nonfinite_vertices = 0;     ///< NaN/Inf coordinates
-  index_t bad_index_faces = 0;        ///< index out of range or repeated within a face
-  index_t boundary_edges = 0;         ///< undirected edges in one face
-  index_t nonmanifold_edges = 0;      ///< undirected edges in more than two faces
-  index_t misoriented_edges = 0;      ///< directed edges used twice (neighbouring faces disagree)
+  index_t num_edges = 0;             ///< undirected
+  index_t euler_characteristic = 0;  ///< V - E + F (counts referenced vertices only)
+  index_t components = 0;            ///< connected components (vertices joined by faces)
+  index_t nonfinite_vertices = 0;    ///< NaN/Inf coordinates
+  index_t bad_index_faces = 0;       ///< index out of range or repeated within a face
+  index_t boundary_edges = 0;        ///< undirected edges in one face
+  index_t nonmanifold_edges = 0;     ///< undirected edges in more than two faces
+  index_t misoriented_edges = 0;     ///< directed edges used twice (neighbouring faces disagree)
   index_t unreferenced_vertices = 0;
-  index_t repeated_faces = 0;         ///< faces whose vertex set equals an earlier face's
-  index_t degenerate_faces = 0;       ///< area < degenerate_rel * mean area (accepted, clamped)
-  real_t signed_volume = 0;           ///< sum_f V0.(V1 x V2)/6 (> 0: outward)
-  real_t area = 0;                    ///< total area
-  std::string first_problem;          ///< message naming the first offending element ("" = none)
-  std::string kind;                   ///< DataError kind of the first problem ("" = none)
+  index_t repeated_faces = 0;    ///< faces whose vertex set equals an earlier face's
+  index_t degenerate_faces = 0;  ///< area < degenerate_rel * mean area (accepted, clamped)
+  real_t signed_volume = 0;      ///< sum_f V0.(V1 x V2)/6 (> 0: outward)
+  real_t area = 0;               ///< total area
+  std::string first_problem;     ///< message naming the first offending element ("" = none)
+  std::string kind;              ///< DataError kind of the first problem ("" = none)
 
   bool ok() const { return kind.empty(); }
 };
 
 struct SurfaceCheckOptions {
-  real_t degenerate_rel = 1e-12;  ///< faces with area < degenerate_rel * mean area are counted
-  bool refuse_degenerate = false; ///< true: degenerate faces are an error, not a count
+  real_t degenerate_rel = 1e-12;   ///< faces with area < degenerate_rel * mean area are counted
+  bool refuse_degenerate = false;  ///< true: degenerate faces are an error, not a count
 };
 
 /// Runs every check and fills the record (does not throw for bad data; throws only if

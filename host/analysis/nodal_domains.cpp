@@ -2,8 +2,7 @@
 
 namespace cf::analysis {
 
-NodalDomains nodal_domains(const VertexAdjacency& adj, const Eigen::Ref<const Eigen::VectorXd>& u,
-                           index_t small_size) {
+NodalDomains nodal_domains(const VertexAdjacency& adj, const Eigen::Ref<const Eigen::VectorXd>& u, index_t small_size) {
   const index_t nv = static_cast<index_t>(u.size());
   NodalDomains nd;
   nd.label.assign(static_cast<size_t>(nv), -1);

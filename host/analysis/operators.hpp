@@ -28,13 +28,13 @@ struct OperatorOptions {
 };
 
 struct SurfaceOperators {
-  SparseMatrix K;            ///< #V x #V stiffness (PSD)
-  SparseMatrix M;            ///< #V x #V consistent mass
-  Eigen::VectorXd ML;        ///< #V lumped mass
-  Eigen::VectorXd area_mixed;///< #V Meyer mixed Voronoi areas
-  Eigen::VectorXd face_area; ///< #F raw (unclamped) triangle areas
-  index_t clamped_faces = 0; ///< triangles whose area was clamped
-  real_t total_area = 0;     ///< sum of clamped areas (= 1^T M 1)
+  SparseMatrix K;              ///< #V x #V stiffness (PSD)
+  SparseMatrix M;              ///< #V x #V consistent mass
+  Eigen::VectorXd ML;          ///< #V lumped mass
+  Eigen::VectorXd area_mixed;  ///< #V Meyer mixed Voronoi areas
+  Eigen::VectorXd face_area;   ///< #F raw (unclamped) triangle areas
+  index_t clamped_faces = 0;   ///< triangles whose area was clamped
+  real_t total_area = 0;       ///< sum of clamped areas (= 1^T M 1)
 };
 
 /// Raw triangle areas (#F).

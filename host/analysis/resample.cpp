@@ -27,8 +27,8 @@ struct CentroidCloud {
   }
 };
 
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, CentroidCloud>,
-                                                   CentroidCloud, 3, std::uint32_t>;
+using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, CentroidCloud>, CentroidCloud,
+                                                   3, std::uint32_t>;
 
 }  // namespace
 
@@ -96,12 +96,11 @@ SphereResampler::SphereResampler(const MatX3r& S, const MatX3i& F, const Resampl
 
 SphereResampler::~SphereResampler() = default;
 
-Eigen::MatrixXd SphereResampler::resample(const Eigen::MatrixXd& values, const MatX3r& Q,
-                                          ResampleStats* stats) const {
+Eigen::MatrixXd SphereResampler::resample(const Eigen::MatrixXd& values, const MatX3r& Q, ResampleStats* stats) const {
   const Impl& im = *impl_;
   if (values.rows() != im.S.rows())
-    throw UsageError("resample: " + std::to_string(values.rows()) + " values for " +
-                     std::to_string(im.S.rows()) + " source vertices");
+    throw UsageError("resample: " + std::to_string(values.rows()) + " values for " + std::to_string(im.S.rows()) +
+                     " source vertices");
   const Eigen::Index nq = Q.rows(), m = values.cols();
   Eigen::MatrixXd out(nq, m);
   const int k = static_cast<int>(std::min<Eigen::Index>(im.opt.k, im.F.rows()));
@@ -160,14 +159,13 @@ Eigen::MatrixXd SphereResampler::resample(const Eigen::MatrixXd& values, const M
         w = w.cwiseMax(0.0);
         const double sw = w.sum();
         w = sw > 0 ? Eigen::Vector3d(w / sw) : Eigen::Vector3d::Constant(1.0 / 3.0);
-        out.row(i) = w[0] * values.row(im.F(tri, 0)) + w[1] * values.row(im.F(tri, 1)) +
-                     w[2] * values.row(im.F(tri, 2));
+        out.row(i) =
+            w[0] * values.row(im.F(tri, 0)) + w[1] * values.row(im.F(tri, 1)) + w[2] * values.row(im.F(tri, 2));
         continue;
       }
     }
     im.weights(tri, q, w);
-    out.row(i) = w[0] * values.row(im.F(tri, 0)) + w[1] * values.row(im.F(tri, 1)) +
-                 w[2] * values.row(im.F(tri, 2));
+    out.row(i) = w[0] * values.row(im.F(tri, 0)) + w[1] * values.row(im.F(tri, 1)) + w[2] * values.row(im.F(tri, 2));
   }
   if (stats) {
     stats->queries = static_cast<index_t>(nq);

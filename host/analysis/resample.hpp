@@ -49,7 +49,6 @@ class SphereResampler {
 
 /// One-shot convenience for a single texture.
 Eigen::VectorXd resample_on_sphere(const MatX3r& S_src, const MatX3i& F_src, const Eigen::VectorXd& values,
-                                   const MatX3r& Q, ResampleStats* stats = nullptr,
-                                   const ResampleOptions& opt = {});
+                                   const MatX3r& Q, ResampleStats* stats = nullptr, const ResampleOptions& opt = {});
 
 }  // namespace cf::analysis

@@ -22,8 +22,7 @@ void align_cluster(Eigen::MatrixXd& U, int c0, int c1, const SparseMatrix& M, co
   const Eigen::MatrixXd Uc = U.middleCols(c0, c);
   const Eigen::MatrixXd B = Uc.transpose() * (M * Xhat);  // c x 3
   std::array<int, 3> axes = {0, 1, 2};
-  std::stable_sort(axes.begin(), axes.end(),
-                   [&](int a, int b) { return B.col(a).norm() > B.col(b).norm(); });
+  std::stable_sort(axes.begin(), axes.end(), [&](int a, int b) { return B.col(a).norm() > B.col(b).norm(); });
   const int t = std::min(c, 3);
   Eigen::MatrixXd Bt(c, t);
   for (int j = 0; j < t; ++j) Bt.col(j) = B.col(axes[j]);
@@ -40,9 +39,10 @@ Selection select_eigenfunctions(const EigenResult& eig, const SparseMatrix& M, c
                                 const VertexAdjacency& adj, const SelectionOptions& opt) {
   const int m = static_cast<int>(eig.vectors.cols());
   if (opt.first < 1 || opt.last < opt.first + 2 || opt.last >= m)
-    throw UsageError("eigenfunction selection needs 1 <= first, first + 2 <= last < number of "
-                     "eigenpairs (" + std::to_string(m) + "); got " + std::to_string(opt.first) +
-                     ".." + std::to_string(opt.last));
+    throw UsageError(
+        "eigenfunction selection needs 1 <= first, first + 2 <= last < number of "
+        "eigenpairs (" +
+        std::to_string(m) + "); got " + std::to_string(opt.first) + ".." + std::to_string(opt.last));
   const Eigen::Index nv = eig.vectors.rows();
   Selection sel;
   Eigen::MatrixXd U = eig.vectors;
@@ -92,8 +92,7 @@ Selection select_eigenfunctions(const EigenResult& eig, const SparseMatrix& M, c
     for (int b : sel.candidates)
       for (int c : sel.candidates) {
         if (a == b || b == c || a == c) continue;
-        const double score = std::abs(sel.corr_xyz(a - opt.first, 0)) +
-                             std::abs(sel.corr_xyz(b - opt.first, 1)) +
+        const double score = std::abs(sel.corr_xyz(a - opt.first, 0)) + std::abs(sel.corr_xyz(b - opt.first, 1)) +
                              std::abs(sel.corr_xyz(c - opt.first, 2));
         if (score > best) {
           best = score;

@@ -22,23 +22,23 @@
 namespace cf::analysis {
 
 struct SelectionOptions {
-  int first = 1;                   ///< candidate eigenfunction indices first..last
+  int first = 1;  ///< candidate eigenfunction indices first..last
   int last = 6;
   real_t degenerate_rel_gap = 1e-3;
-  index_t small_domain_size = 3;   ///< domains of <= this many vertices are flagged
+  index_t small_domain_size = 3;  ///< domains of <= this many vertices are flagged
 };
 
 struct Selection {
-  std::string status;                 ///< "OK" or "NODAL"
-  std::array<int, 3> index = {0, 0, 0};   ///< eigen index k chosen for x, y, z (0 when NODAL)
-  std::array<int, 3> sign = {1, 1, 1};    ///< s_d in {-1, +1}
-  std::array<double, 3> corr = {0, 0, 0}; ///< corr(u_{k_d}, X_d) before the sign
-  std::vector<int> candidates;        ///< k with exactly 2 nodal domains
-  std::vector<index_t> nodal_count;   ///< last-first+1 entries: domains of u_first..u_last
-  std::vector<index_t> small_domains; ///< same layout: domains with <= small_domain_size vertices
+  std::string status;                        ///< "OK" or "NODAL"
+  std::array<int, 3> index = {0, 0, 0};      ///< eigen index k chosen for x, y, z (0 when NODAL)
+  std::array<int, 3> sign = {1, 1, 1};       ///< s_d in {-1, +1}
+  std::array<double, 3> corr = {0, 0, 0};    ///< corr(u_{k_d}, X_d) before the sign
+  std::vector<int> candidates;               ///< k with exactly 2 nodal domains
+  std::vector<index_t> nodal_count;          ///< last-first+1 entries: domains of u_first..u_last
+  std::vector<index_t> small_domains;        ///< same layout: domains with <= small_domain_size vertices
   std::vector<std::array<int, 2>> clusters;  ///< aligned clusters as [first k, last k] (size >= 2)
-  Eigen::MatrixXd corr_xyz;           ///< (last-first+1) x 3 plain Pearson of u_k with x, y, z
-  Eigen::MatrixXd aligned;            ///< #V x (last+1) eigenvectors after Procrustes (col k = u_k)
+  Eigen::MatrixXd corr_xyz;                  ///< (last-first+1) x 3 plain Pearson of u_k with x, y, z
+  Eigen::MatrixXd aligned;                   ///< #V x (last+1) eigenvectors after Procrustes (col k = u_k)
   bool ok() const { return status == "OK"; }
 };
 

@@ -10,8 +10,8 @@ namespace cf::analysis {
 
 real_t default_smoothing_time(real_t area) { return 5e-4 * area / (4.0 * std::numbers::pi); }
 
-void heat_smooth(const SparseMatrix& K, const SparseMatrix& M, Eigen::MatrixXd& U,
-                 const SmoothingOptions& opt, SparseCholesky* workspace) {
+void heat_smooth(const SparseMatrix& K, const SparseMatrix& M, Eigen::MatrixXd& U, const SmoothingOptions& opt,
+                 SparseCholesky* workspace) {
   if (opt.steps < 1) throw UsageError("smoothing needs at least 1 step (got " + std::to_string(opt.steps) + ")");
   if (!(opt.total_time >= 0) || !std::isfinite(opt.total_time))
     throw UsageError("smoothing time must be finite and >= 0 (got " + std::to_string(opt.total_time) + ")");

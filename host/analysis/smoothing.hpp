@@ -15,8 +15,8 @@
 namespace cf::analysis {
 
 struct SmoothingOptions {
-  real_t total_time = 0;  ///< T in length^2 (0: no smoothing)
-  int steps = 10;         ///< N >= 1
+  real_t total_time = 0;          ///< T in length^2 (0: no smoothing)
+  int steps = 10;                 ///< N >= 1
   bool force_simplicial = false;  ///< use Eigen SimplicialLDLT instead of CHOLMOD
 };
 
@@ -29,8 +29,8 @@ class SparseCholesky;
 /// Smooths each column of U (#V x m) in place. `workspace` (optional) is the factorisation
 /// object to use, so that a later factorisation with the same pattern (the eigensolver's
 /// K - sigma M) reuses its symbolic analysis; it holds M + dtau K's factor afterwards.
-void heat_smooth(const SparseMatrix& K, const SparseMatrix& M, Eigen::MatrixXd& U,
-                 const SmoothingOptions& opt, SparseCholesky* workspace = nullptr);
+void heat_smooth(const SparseMatrix& K, const SparseMatrix& M, Eigen::MatrixXd& U, const SmoothingOptions& opt,
+                 SparseCholesky* workspace = nullptr);
 
 /// Convenience for one texture (#V).
 Eigen::VectorXd heat_smooth(const SparseMatrix& K, const SparseMatrix& M, const Eigen::VectorXd& u,

@@ -2,10 +2,9 @@
 
 #include <dlfcn.h>
 
-#include <mutex>
-
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCholesky>
+#include <mutex>
 
 #include "host/core/error.hpp"
 
@@ -83,7 +82,8 @@ void SparseCholesky::factor(const SparseMatrix& A, const std::string& what, bool
                          "is not positive definite (check the surface for NaN or collapsed areas)");
   // LDLT of an indefinite matrix succeeds; refuse non-positive pivots.
   if ((impl_->ldlt.vectorD().array() <= 0).any())
-    throw NumericalError("sparse LDLT of " + what + " has non-positive pivots: the matrix is not "
+    throw NumericalError("sparse LDLT of " + what +
+                         " has non-positive pivots: the matrix is not "
                          "positive definite");
   backend_ = CholeskyBackend::EigenSimplicialLDLT;
   // The pattern is remembered only for a requested simplicial factorisation (a CHOLMOD failure

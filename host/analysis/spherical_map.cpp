@@ -11,8 +11,7 @@
 namespace cf::analysis {
 
 MatX3r spherical_map(const Selection& sel) {
-  if (!sel.ok())
-    throw NumericalError("no spherical map: the eigenfunction selection has status " + sel.status);
+  if (!sel.ok()) throw NumericalError("no spherical map: the eigenfunction selection has status " + sel.status);
   const Eigen::Index nv = sel.aligned.rows();
   MatX3r S(nv, 3);
 #pragma omp parallel for schedule(static)

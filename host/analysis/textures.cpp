@@ -57,8 +57,7 @@ Eigen::VectorXd normal_edge_angle_curvature(const SurfaceMesh& s, const VertexAd
   return k;
 }
 
-Eigen::VectorXd mean_curvature_cotangent(const SurfaceMesh& s, const SurfaceOperators& op,
-                                         const MatX3r& N) {
+Eigen::VectorXd mean_curvature_cotangent(const SurfaceMesh& s, const SurfaceOperators& op, const MatX3r& N) {
   const Eigen::Index nv = s.V.rows();
   const Eigen::MatrixXd V = s.V;  // column-major copy for the sparse product
   const Eigen::MatrixXd h = op.K * V;

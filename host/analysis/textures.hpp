@@ -30,11 +30,9 @@ MatX3r vertex_normals_area_weighted(const SurfaceMesh& s);
 Eigen::VectorXd normal_edge_angle(const SurfaceMesh& s, const VertexAdjacency& adj, const MatX3r& N);
 
 /// 2 sin(a_i) / hbar_i (#V, 1/length) from A1 values a (#V).
-Eigen::VectorXd normal_edge_angle_curvature(const SurfaceMesh& s, const VertexAdjacency& adj,
-                                            const Eigen::VectorXd& a);
+Eigen::VectorXd normal_edge_angle_curvature(const SurfaceMesh& s, const VertexAdjacency& adj, const Eigen::VectorXd& a);
 
 /// A2 (#V, 1/length) from the assembled operators (K and area_mixed).
-Eigen::VectorXd mean_curvature_cotangent(const SurfaceMesh& s, const SurfaceOperators& op,
-                                         const MatX3r& N);
+Eigen::VectorXd mean_curvature_cotangent(const SurfaceMesh& s, const SurfaceOperators& op, const MatX3r& N);
 
 }  // namespace cf::analysis

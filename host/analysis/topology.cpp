@@ -7,8 +7,7 @@ namespace cf::analysis {
 
 namespace {
 inline std::uint64_t edge_key(index_t a, index_t b) {
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
-         static_cast<std::uint32_t>(b);
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
 }
 }  // namespace
 
@@ -66,13 +65,11 @@ MatX3i face_adjacency(const MatX3i& F) {
   for (Eigen::Index f = 0; f < F.rows(); ++f)
     for (int c = 0; c < 3; ++c)
       de.push_back({edge_key(F(f, (c + 1) % 3), F(f, (c + 2) % 3)), static_cast<index_t>(f), c});
-  std::sort(de.begin(), de.end(), [](const DirEdge& x, const DirEdge& y) {
-    return x.key < y.key || (x.key == y.key && x.face < y.face);
-  });
+  std::sort(de.begin(), de.end(),
+            [](const DirEdge& x, const DirEdge& y) { return x.key < y.key || (x.key == y.key && x.face < y.face); });
   MatX3i A = MatX3i::Constant(F.rows(), 3, -1);
   auto find_unique = [&](std::uint64_t key) -> const DirEdge* {
-    auto it = std::lower_bound(de.begin(), de.end(), key,
-                               [](const DirEdge& x, std::uint64_t k) { return x.key < k; });
+    auto it = std::lower_bound(de.begin(), de.end(), key, [](const DirEdge& x, std::uint64_t k) { return x.key < k; });
     if (it == de.end() || it->key != key) return nullptr;
     if (it + 1 != de.end() && (it + 1)->key == key) return nullptr;
     return &*it;

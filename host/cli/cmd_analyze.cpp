@@ -76,9 +76,10 @@ void run(const AnalyzeArgs& a) {
       SurfaceAnalysis r = analyze_surface(surf, opt, T);
       write_surface_analysis(f, g, surf, r, opt, T);
       f.set_attr(g, "mapped_back", static_cast<std::int64_t>(!Minv.isIdentity()));
-      fmt::print("step {} (t = {:.4g}): status {}, selection (u{}, u{}, u{}), map flipped {}, degree {:.3f}, GI {:.4f}\n",
-                 s, snap.t, r.status, r.selection.index[0], r.selection.index[1], r.selection.index[2],
-                 r.quality.flipped, r.quality.degree, r.shape.gyrification_index);
+      fmt::print(
+          "step {} (t = {:.4g}): status {}, selection (u{}, u{}, u{}), map flipped {}, degree {:.3f}, GI {:.4f}\n", s,
+          snap.t, r.status, r.selection.index[0], r.selection.index[1], r.selection.index[2], r.quality.flipped,
+          r.quality.degree, r.shape.gyrification_index);
       done += r.status == "OK";
       failed += r.status != "OK";
     } catch (const DataError& e) {
@@ -92,8 +93,9 @@ void run(const AnalyzeArgs& a) {
   }
   f.commit();
   fmt::print("{}: {} snapshots analysed OK, {} with a non-OK status\n", a.file, done, failed);
-  if (failed > 0) throw DataError("analysis-status", a.file + ": " + std::to_string(failed) +
-                                                         " snapshot(s) with a non-OK status (see /analysis/<step> status)");
+  if (failed > 0)
+    throw DataError("analysis-status", a.file + ": " + std::to_string(failed) +
+                                           " snapshot(s) with a non-OK status (see /analysis/<step> status)");
 }
 
 }  // namespace
@@ -107,7 +109,8 @@ void register_analyze(CLI::App& app) {
   sub->add_option("--smooth-time", a->smooth_time, "heat smoothing time T, length^2 (default 5e-4 area/4pi)");
   sub->add_option("--eigenpairs", a->eigenpairs, "Laplace-Beltrami eigenpairs (default 10)");
   sub->add_option("--mass", a->mass, "consistent (default) or lumped");
-  sub->add_flag("--no-map-back", a->no_map_back, "analyse the perturbed surfaces as simulated (default: map back by M_ab^-1)");
+  sub->add_flag("--no-map-back", a->no_map_back,
+                "analyse the perturbed surfaces as simulated (default: map back by M_ab^-1)");
   sub->callback([a] { run(*a); });
 }
 

@@ -39,7 +39,6 @@ struct CompareCli {
   std::string out, vtu, gifti;
 };
 
-
 // A triangle-surface VTU (ASCII, cell type 5) with per-vertex scalar and 3-vector fields.
 // host/io/vtu.hpp writes tetrahedral meshes only, so the few lines of XML are written here.
 void write_surface_vtu(const SurfaceMesh& s, const std::string& path,
@@ -50,7 +49,8 @@ void write_surface_vtu(const SurfaceMesh& s, const std::string& path,
     o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
       << "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" << nv << "\" NumberOfCells=\"" << nf << "\">\n";
     o << "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-    for (Eigen::Index i = 0; i < nv; ++i) o << fmt::format("{:.17g} {:.17g} {:.17g}\n", s.V(i, 0), s.V(i, 1), s.V(i, 2));
+    for (Eigen::Index i = 0; i < nv; ++i)
+      o << fmt::format("{:.17g} {:.17g} {:.17g}\n", s.V(i, 0), s.V(i, 1), s.V(i, 2));
     o << "</DataArray></Points>\n<Cells>\n<DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n";
     for (Eigen::Index f = 0; f < nf; ++f) o << s.F(f, 0) << ' ' << s.F(f, 1) << ' ' << s.F(f, 2) << '\n';
     o << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
@@ -85,7 +85,6 @@ std::vector<std::pair<std::string, Eigen::VectorXd>> vertex_fields(const Surface
   return f;
 }
 
-
 void print_surface(const char* tag, const SurfaceMesh& s, const SurfaceAnalysis& r) {
   fmt::print("{} {}: {} vertices, {} triangles; area {:.6g}, volume {:.6g}, gyrification index {:.4f}", tag, s.source,
              s.num_vertices(), s.num_faces(), r.shape.area, r.shape.volume, r.shape.gyrification_index);
@@ -93,17 +92,19 @@ void print_surface(const char* tag, const SurfaceMesh& s, const SurfaceAnalysis&
   fmt::print("\n  eigenvalues ({}, residual {:.1e}, U^T M U - I {:.1e}):", r.eig.backend, r.eig.max_residual,
              r.eig.orthonormality_error);
   for (Eigen::Index k = 0; k < r.eig.values.size(); ++k) fmt::print(" {:.6g}", r.eig.values[k]);
-  fmt::print("\n  nodal domains of u1..u{}: {}\n", r.selection.nodal_count.size(), fmt::join(r.selection.nodal_count, " "));
+  fmt::print("\n  nodal domains of u1..u{}: {}\n", r.selection.nodal_count.size(),
+             fmt::join(r.selection.nodal_count, " "));
   if (r.selection.ok()) {
     const char* axes = "xyz";
     fmt::print("  chosen eigenfunctions:");
     for (int d = 0; d < 3; ++d)
       fmt::print(" {}: {}u{} (corr {:+.4f})", axes[d], r.selection.sign[d] < 0 ? "-" : "+", r.selection.index[d],
                  r.selection.corr[d]);
-    fmt::print("\n  spherical map: {} flipped triangles (area fraction {:.3g}), degree {:.9f}, spherical "
-               "triangle area min {:.3g} max {:.3g} sr -> {}\n",
-               r.quality.flipped, r.quality.flipped_area_fraction, r.quality.degree, r.quality.min_spherical_area,
-               r.quality.max_spherical_area, r.gate_passed ? "passes the gate" : "FAILS the gate");
+    fmt::print(
+        "\n  spherical map: {} flipped triangles (area fraction {:.3g}), degree {:.9f}, spherical "
+        "triangle area min {:.3g} max {:.3g} sr -> {}\n",
+        r.quality.flipped, r.quality.flipped_area_fraction, r.quality.degree, r.quality.min_spherical_area,
+        r.quality.max_spherical_area, r.gate_passed ? "passes the gate" : "FAILS the gate");
   } else {
     fmt::print("  no spherical map: fewer than 3 of u1..u6 have exactly 2 nodal domains (status NODAL)\n");
   }
@@ -124,8 +125,9 @@ void run_compare(const CompareCli& c) {
   opt.eigen.num_pairs = c.eigenpairs;
   opt.gate.max_flipped_area_fraction = c.max_flipped;
   if (c.eigenpairs < opt.selection.last + 1)
-    throw UsageError(fmt::format("--eigenpairs {} is too few: the selection looks at u1..u{}, so at least {} are needed",
-                                 c.eigenpairs, opt.selection.last, opt.selection.last + 1));
+    throw UsageError(
+        fmt::format("--eigenpairs {} is too few: the selection looks at u1..u{}, so at least {} are needed",
+                    c.eigenpairs, opt.selection.last, opt.selection.last + 1));
   for (const std::string& p : {c.out, c.vtu.empty() ? std::string() : c.vtu + "_A.vtu",
                                c.gifti.empty() ? std::string() : c.gifti + "_A.func.gii"})
     if (!p.empty()) check_writable(p);
@@ -138,7 +140,8 @@ void run_compare(const CompareCli& c) {
   print_surface("A", A, r.a);
   print_surface("B", B, r.b);
   fmt::print("texture {} smoothed with T = {:.6g} length^2 ({} steps, smoothing length sqrt(2T) = {:.4g}), mass {}\n",
-             to_string(opt.texture), r.smooth_time, opt.smooth_steps, std::sqrt(2 * r.smooth_time), to_string(opt.mass));
+             to_string(opt.texture), r.smooth_time, opt.smooth_steps, std::sqrt(2 * r.smooth_time),
+             to_string(opt.mass));
   if (r.status == "OK") {
     fmt::print("resampling A->B: {} queries, {} fallbacks ({} walked, {} clamped); B->A: {} queries, {} fallbacks\n",
                r.stats_ab.queries, r.stats_ab.fallbacks(), r.stats_ab.walked, r.stats_ab.clamped, r.stats_ba.queries,
@@ -150,8 +153,9 @@ void run_compare(const CompareCli& c) {
 
   if (!c.out.empty()) {
     h5::File f = h5::File::create(c.out);
-    h5::write_provenance(f, fmt::format("cortexfold compare {} {} --texture {} --smooth-time {} --eigenpairs {} --mass {}",
-                                        c.a, c.b, c.texture, c.smooth_time, c.eigenpairs, c.mass),
+    h5::write_provenance(f,
+                         fmt::format("cortexfold compare {} {} --texture {} --smooth-time {} --eigenpairs {} --mass {}",
+                                     c.a, c.b, c.texture, c.smooth_time, c.eigenpairs, c.mass),
                          omp_get_max_threads());
     write_surface_analysis(f, "/A", A, r.a, opt, r.smooth_time);
     write_surface_analysis(f, "/B", B, r.b, opt, r.smooth_time);
@@ -206,8 +210,9 @@ void run_compare(const CompareCli& c) {
 
 void register_compare(CLI::App& app) {
   auto opts = std::make_shared<CompareCli>();
-  auto* sub = app.add_subcommand("compare", "compare two closed surfaces by spectral spherical maps and curvature "
-                                            "correlation (prints correlations, chosen eigenfunctions, map quality)");
+  auto* sub = app.add_subcommand("compare",
+                                 "compare two closed surfaces by spectral spherical maps and curvature "
+                                 "correlation (prints correlations, chosen eigenfunctions, map quality)");
   sub->add_option("A", opts->a, "first surface (OFF, STL, PLY, GIFTI, or the surface of a .mesh/.msh/.vtu)")
       ->required()
       ->check(CLI::ExistingFile);

@@ -26,8 +26,9 @@ bool is_volume_mesh(const std::string& path) {
 
 void print_bbox(const MatX3r& X, const char* units) {
   Eigen::RowVector3d lo = X.colwise().minCoeff(), hi = X.colwise().maxCoeff();
-  fmt::print("bounding box ({}): [{:.6g}, {:.6g}] x [{:.6g}, {:.6g}] x [{:.6g}, {:.6g}]  extent {:.6g} x {:.6g} x {:.6g}\n",
-             units, lo(0), hi(0), lo(1), hi(1), lo(2), hi(2), hi(0) - lo(0), hi(1) - lo(1), hi(2) - lo(2));
+  fmt::print(
+      "bounding box ({}): [{:.6g}, {:.6g}] x [{:.6g}, {:.6g}] x [{:.6g}, {:.6g}]  extent {:.6g} x {:.6g} x {:.6g}\n",
+      units, lo(0), hi(0), lo(1), hi(1), lo(2), hi(2), hi(0) - lo(0), hi(1) - lo(1), hi(2) - lo(2));
 }
 
 void info_volume(const std::string& path) {
@@ -39,23 +40,25 @@ void info_volume(const std::string& path) {
   fmt::print("nodes: {}  tetrahedra: {}  (reoriented to positive volume: {})\n", mesh.num_nodes(), mesh.num_tets(),
              vr.reoriented);
   fmt::print("surface: {} vertices, {} triangles (closed, oriented outward{})\n", surf.surface.num_vertices(),
-             surf.surface.num_faces(), listed > 0 ? fmt::format("; matches the {} triangles listed in the file", listed) : "");
+             surf.surface.num_faces(),
+             listed > 0 ? fmt::format("; matches the {} triangles listed in the file", listed) : "");
   print_bbox(mesh.nodes, "input units");
   const real_t vt = total_tet_volume(mesh), vs = enclosed_volume(surf.surface);
   fmt::print("volume: {:.10g} (sum of tets), {:.10g} (enclosed by surface), relative difference {:.2e}\n", vt, vs,
              std::abs(vt - vs) / vt);
   fmt::print("surface area: {:.10g}\n", surface_area(surf.surface));
   Normalization nz = compute_normalization(mesh.nodes);
-  fmt::print("normalisation: centre ({:.6g}, {:.6g}, {:.6g}), scale {:.6g} (x' = (x - c)/s)\n", nz.center(0), nz.center(1),
-             nz.center(2), nz.scale);
+  fmt::print("normalisation: centre ({:.6g}, {:.6g}, {:.6g}), scale {:.6g} (x' = (x - c)/s)\n", nz.center(0),
+             nz.center(1), nz.center(2), nz.scale);
   TetMesh norm = mesh;
   normalize_mesh(norm);
   MeshQuality q = compute_mesh_quality(norm);
   // Tet numbers are 1-based in file order (info does not reorder).
-  fmt::print("quality: min dihedral {:.3f} deg (tet {}), radius ratio min {:.4f} (tet {}) mean {:.4f}, "
-             "min altitude {:.4g} (tet {}, normalised units)\n",
-             q.min_dihedral_deg, q.min_dihedral_tet + 1, q.min_radius_ratio, q.worst_tet + 1, q.mean_radius_ratio,
-             q.min_altitude, q.min_altitude_tet + 1);
+  fmt::print(
+      "quality: min dihedral {:.3f} deg (tet {}), radius ratio min {:.4f} (tet {}) mean {:.4f}, "
+      "min altitude {:.4g} (tet {}, normalised units)\n",
+      q.min_dihedral_deg, q.min_dihedral_tet + 1, q.min_radius_ratio, q.worst_tet + 1, q.mean_radius_ratio,
+      q.min_altitude, q.min_altitude_tet + 1);
   fmt::print("radius-ratio histogram (0..1 in 10 bins): {}\n", fmt::join(q.radius_ratio_hist, " "));
   fmt::print("min-dihedral histogram (0..90 deg by 10): {}\n", fmt::join(q.dihedral_hist, " "));
   fmt::print("estimated spacing a (normalised, (mean + min surface edge)/2): {:.6g}\n", estimate_spacing(norm));
@@ -81,8 +84,9 @@ void info_surface(const std::string& path) {
 
 void register_info(CLI::App& app) {
   auto opt = std::make_shared<InfoOptions>();
-  auto* sub = app.add_subcommand("info", "Describe a mesh or surface file: counts, bounding box, volume, surface, "
-                                         "quality, estimated spacing");
+  auto* sub = app.add_subcommand("info",
+                                 "Describe a mesh or surface file: counts, bounding box, volume, surface, "
+                                 "quality, estimated spacing");
   sub->add_option("file", opt->path, "tet mesh (.mesh Netgen/Medit, .msh, .vtu) or surface (.off .stl .ply .gii)")
       ->required();
   sub->callback([opt] {

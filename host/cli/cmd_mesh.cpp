@@ -83,10 +83,14 @@ MeshFormat parse_output(const CommonOptions& c) {
 
 const char* format_name(MeshFormat f) {
   switch (f) {
-    case MeshFormat::Netgen: return "Netgen neutral";
-    case MeshFormat::Medit: return "Medit";
-    case MeshFormat::Vtu: return "VTU";
-    default: return "?";
+    case MeshFormat::Netgen:
+      return "Netgen neutral";
+    case MeshFormat::Medit:
+      return "Medit";
+    case MeshFormat::Vtu:
+      return "VTU";
+    default:
+      return "?";
   }
 }
 
@@ -111,8 +115,7 @@ std::array<double, 3> parse_axes(const std::string& text) {
     auto [p, ec] = std::from_chars(b, e, x);
     if (ec != std::errc() || p != e)
       throw UsageError("--axes: '" + item + "' is not a number (expected a,b,c, e.g. 1,0.8,0.65)");
-    if (!std::isfinite(x) || x <= 0)
-      throw UsageError(fmt::format("--axes: semi-axes must be positive (got {})", item));
+    if (!std::isfinite(x) || x <= 0) throw UsageError(fmt::format("--axes: semi-axes must be positive (got {})", item));
     v[static_cast<size_t>(n++)] = x;
   }
   if (n != 3) throw UsageError("--axes: expected three comma-separated semi-axes a,b,c (got '" + text + "')");
@@ -121,8 +124,7 @@ std::array<double, 3> parse_axes(const std::string& text) {
 
 // Counts, volume, quality; then writes and reports time and memory.
 void report_and_write(const TetMesh& mesh, const CommonOptions& c, MeshFormat fmt_out, double reference_volume,
-                      const char* reference_label, double mesh_seconds,
-                      std::chrono::steady_clock::time_point t_start) {
+                      const char* reference_label, double mesh_seconds, std::chrono::steady_clock::time_point t_start) {
   const TetSurface surf = extract_surface(mesh);
   const real_t vol = total_tet_volume(mesh);
   fmt::print("nodes: {}  tetrahedra: {}\n", mesh.num_nodes(), mesh.num_tets());
@@ -131,17 +133,19 @@ void report_and_write(const TetMesh& mesh, const CommonOptions& c, MeshFormat fm
   fmt::print("volume: {:.10g} ({} {:.10g}, relative difference {:+.3e})\n", vol, reference_label, reference_volume,
              (vol - reference_volume) / reference_volume);
   const MeshQuality q = compute_mesh_quality(mesh);
-  fmt::print("quality: min dihedral {:.3f} deg, radius ratio min {:.4f} mean {:.4f}, min altitude {:.4g}, "
-             "mean edge {:.4g}\n",
-             q.min_dihedral_deg, q.min_radius_ratio, q.mean_radius_ratio, q.min_altitude, q.mean_edge);
+  fmt::print(
+      "quality: min dihedral {:.3f} deg, radius ratio min {:.4f} mean {:.4f}, min altitude {:.4g}, "
+      "mean edge {:.4g}\n",
+      q.min_dihedral_deg, q.min_radius_ratio, q.mean_radius_ratio, q.min_altitude, q.mean_edge);
   fmt::print("radius-ratio histogram (0..1 in 10 bins): {}\n", fmt::join(q.radius_ratio_hist, " "));
   write_tet_mesh(mesh, c.out, fmt_out);
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   const double rss_mb = peak_rss_bytes() / (1024.0 * 1024.0);
   fmt::print("wrote: {} ({})\n", c.out, format_name(fmt_out));
   fmt::print("time: meshing {:.3f} s, total {:.3f} s; peak RSS {:.1f} MiB\n", mesh_seconds, total, rss_mb);
-  fmt::print("PERFORMANCE mesh_seconds={:.3f} total_seconds={:.3f} tets={} tets_per_second={:.4g} peak_rss_mib={:.1f}\n",
-             mesh_seconds, total, mesh.num_tets(), mesh.num_tets() / std::max(mesh_seconds, 1e-9), rss_mb);
+  fmt::print(
+      "PERFORMANCE mesh_seconds={:.3f} total_seconds={:.3f} tets={} tets_per_second={:.4g} peak_rss_mib={:.1f}\n",
+      mesh_seconds, total, mesh.num_tets(), mesh.num_tets() / std::max(mesh_seconds, 1e-9), rss_mb);
 }
 
 void run_ellipsoid(const EllipsoidOptions& o, const CLI::App& sub) {
@@ -227,8 +231,7 @@ void run_from_surface(const SurfaceOptions& o) {
 void add_common(CLI::App* sub, CommonOptions& c) {
   sub->add_option("-o,--output", c.out, "output tet mesh (.mesh Netgen neutral, .vtu)")->required();
   sub->add_option("--format", c.format, "auto (from the extension), netgen, medit or vtu")->capture_default_str();
-  sub->add_option("--algorithm", c.algorithm, "gmsh 3-D algorithm: hxt (parallel) or delaunay")
-      ->capture_default_str();
+  sub->add_option("--algorithm", c.algorithm, "gmsh 3-D algorithm: hxt (parallel) or delaunay")->capture_default_str();
   sub->add_option("--threads", c.threads, "gmsh threads (0 = OMP_NUM_THREADS / all cores)")->capture_default_str();
   sub->add_option("--optimize", c.optimize, "gmsh Mesh.Optimize passes (0 = none)")->capture_default_str();
   sub->add_flag("--verbose", c.verbose, "show gmsh's log");
@@ -237,8 +240,9 @@ void add_common(CLI::App* sub, CommonOptions& c) {
 }  // namespace
 
 void register_mesh(CLI::App& app) {
-  auto* mesh = app.add_subcommand("mesh", "Generate a tetrahedral mesh with gmsh (ellipsoid, or the interior of a "
-                                          "closed surface)");
+  auto* mesh = app.add_subcommand("mesh",
+                                  "Generate a tetrahedral mesh with gmsh (ellipsoid, or the interior of a "
+                                  "closed surface)");
   mesh->require_subcommand(1);
 
   auto eo = std::make_shared<EllipsoidOptions>();

@@ -110,7 +110,8 @@ void register_simulate(CLI::App& app) {
   sub->add_option("--out", args->out, "output HDF5 file (written atomically at the end)")->required();
   sub->add_option("--steps", args->steps, "number of time steps");
   sub->add_option("--t-end", args->t_end, "run until model time T (steps = ceil(T/dt))");
-  sub->add_option("--snapshot-steps", args->snapshot_steps, "snapshot at these steps (comma-separated)")->delimiter(',');
+  sub->add_option("--snapshot-steps", args->snapshot_steps, "snapshot at these steps (comma-separated)")
+      ->delimiter(',');
   sub->add_option("--snapshot-t", args->snapshot_t, "snapshot at these model times (rounded to steps)")->delimiter(',');
   sub->add_flag("--snapshot-nodes", args->snapshot_nodes, "also store all node positions in every snapshot");
   sub->add_option("--perturb", args->perturb, "a,b: apply M_ab = diag(a, b, 1/(ab)) to the normalised mesh first")

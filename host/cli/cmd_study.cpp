@@ -88,7 +88,8 @@ void register_study(CLI::App& app) {
       "study", "the perturbation study: simulate every (a, b) member, compare with the reference, summary + figures");
   sub->add_option("config", a->config, "study TOML (default: the embedded default study; see --print-default)");
   sub->add_option("--out", a->out, "output folder (overrides [study] out)");
-  sub->add_option("--member", a->member, "run only member K's simulation (a Slurm array task)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--member", a->member, "run only member K's simulation (a Slurm array task)")
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--jobs", a->jobs,
                   "members simulated at once, as processes ([parallel] jobs; 0: one per thread, each on one thread, "
                   "capped by memory; 1: one after the other with every thread)")

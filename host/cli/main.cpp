@@ -4,14 +4,15 @@
 #include <iostream>
 
 #include "cortexfold/version.hpp"
-#include "host/core/allocator.hpp"
 #include "host/cli/commands.hpp"
+#include "host/core/allocator.hpp"
 #include "host/core/error.hpp"
 
 int main(int argc, char** argv) {
   cf::tune_allocator_for_large_arrays();
-  CLI::App app{"cortexfold: simulate cortical folding (Tallinen differential growth) and measure "
-               "how folds depend on the brain's initial shape"};
+  CLI::App app{
+      "cortexfold: simulate cortical folding (Tallinen differential growth) and measure "
+      "how folds depend on the brain's initial shape"};
   app.set_version_flag("--version", std::string(cf::kVersion) + " (" + cf::kGitHash + ")");
   app.require_subcommand(1);
   app.fallthrough(false);

@@ -30,13 +30,12 @@ void check_writable(const fs::path& path) {
                   "' does not exist; create it or choose another --out");
   }
   if (::access(dir.c_str(), W_OK) != 0) {
-    throw IoError(path.string() + ": output folder '" + dir.string() +
-                  "' is not writable (" + std::strerror(errno) + "); choose another --out");
+    throw IoError(path.string() + ": output folder '" + dir.string() + "' is not writable (" + std::strerror(errno) +
+                  "); choose another --out");
   }
 }
 
-AtomicOutput::AtomicOutput(fs::path final_path)
-    : final_(std::move(final_path)), tmp_(temp_path_for(final_)) {
+AtomicOutput::AtomicOutput(fs::path final_path) : final_(std::move(final_path)), tmp_(temp_path_for(final_)) {
   check_writable(final_);
 }
 
@@ -50,8 +49,7 @@ AtomicOutput::~AtomicOutput() {
 void AtomicOutput::commit() {
   int fd = ::open(tmp_.c_str(), O_RDONLY);
   if (fd < 0) {
-    throw IoError(final_.string() + ": temporary file " + tmp_.string() + " vanished (" +
-                  std::strerror(errno) + ")");
+    throw IoError(final_.string() + ": temporary file " + tmp_.string() + " vanished (" + std::strerror(errno) + ")");
   }
   if (::fsync(fd) != 0) {
     int e = errno;
@@ -73,7 +71,8 @@ void write_file_atomically(const fs::path& path, const std::function<void(std::o
     writer(os);
     os.flush();
     if (!os) {
-      throw IoError(path.string() + ": write failed (disk full or file-size limit?); nothing was "
+      throw IoError(path.string() +
+                    ": write failed (disk full or file-size limit?); nothing was "
                     "written in its place");
     }
   }

@@ -36,7 +36,6 @@ class AtomicOutput {
 
 /// Convenience: writes a text/binary blob atomically. `writer` gets the temp path's ofstream
 /// in binary mode; stream failures (e.g. `ulimit -f`, ENOSPC) raise IoError naming the path.
-void write_file_atomically(const std::filesystem::path& path,
-                           const std::function<void(std::ostream&)>& writer);
+void write_file_atomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& writer);
 
 }  // namespace cf

@@ -7,8 +7,7 @@ std::string where(const std::string& file, long line) {
   return file + ": ";
 }
 
-void throw_data_error(const std::string& kind, const std::string& file, long line,
-                      const std::string& msg) {
+void throw_data_error(const std::string& kind, const std::string& file, long line, const std::string& msg) {
   throw DataError(kind, where(file, line) + msg);
 }
 

@@ -56,7 +56,6 @@ class Interrupted : public Error {
 std::string where(const std::string& file, long line = 0);
 
 /// Throws DataError(kind, where(file,line) + msg). Helper so every reader phrases errors alike.
-[[noreturn]] void throw_data_error(const std::string& kind, const std::string& file, long line,
-                                   const std::string& msg);
+[[noreturn]] void throw_data_error(const std::string& kind, const std::string& file, long line, const std::string& msg);
 
 }  // namespace cf

@@ -40,8 +40,9 @@ std::string Progress::line(long long done, const std::string& extra) const {
   const double eta = rate > 0 ? static_cast<double>(total_ - done) / rate : NAN;
   char buf[256];
   std::snprintf(buf, sizeof buf, "%s: %lld/%lld %s (%.0f%%)  %.3g %s/s  elapsed %s  ETA %s", label_.c_str(), done,
-                total_, unit_.c_str(), total_ > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(total_) : 100.0,
-                rate, unit_.c_str(), format_duration(el).c_str(), format_duration(eta).c_str());
+                total_, unit_.c_str(),
+                total_ > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(total_) : 100.0, rate,
+                unit_.c_str(), format_duration(el).c_str(), format_duration(eta).c_str());
   std::string s = buf;
   if (!extra.empty()) s += "  " + extra;
   return s;

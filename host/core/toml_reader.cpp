@@ -164,8 +164,9 @@ void StrictTable::finish() const {
   for (const auto& [k, v] : *t_) {
     std::string key(k.str());
     if (!used_.count(key)) {
-      throw UsageError(where(key) + ": unknown key (check its spelling; `cortexfold <command> --help` and "
-                                    "docs/configuration.md list the keys)");
+      throw UsageError(where(key) +
+                       ": unknown key (check its spelling; `cortexfold <command> --help` and "
+                       "docs/configuration.md list the keys)");
     }
   }
 }

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 #include <gmsh.h>
+#include <omp.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -18,8 +19,6 @@
 #include <numbers>
 #include <sstream>
 #include <vector>
-
-#include <omp.h>
 
 #include "host/core/error.hpp"
 
@@ -102,8 +101,7 @@ class OutputCapture {
     std::rewind(file_);
     char buf[4096];
     size_t n;
-    while ((n = std::fread(buf, 1, sizeof buf, file_)) > 0 && text.size() < (1u << 20))
-      text.append(buf, n);
+    while ((n = std::fread(buf, 1, sizeof buf, file_)) > 0 && text.size() < (1u << 20)) text.append(buf, n);
     std::fclose(file_);
     file_ = nullptr;
     return text;
@@ -292,7 +290,6 @@ void check_ellipsoid_spec(const EllipsoidSpec& s) {
   if (s.optimize < 0) bad(fmt::format("optimize must be >= 0 (got {})", s.optimize));
 }
 
-
 // gmsh's 3-D meshing with its terminal output captured when quiet; on failure the captured
 // text is handed to `captured` for the error message.
 static void generate_volume_mesh(bool quiet, std::string& captured) {
@@ -447,8 +444,9 @@ TetMesh mesh_surface_interior(const SurfaceMesh& s, const SurfaceMeshingOptions&
       if (!plc.empty() || e.find("PLC Error") != std::string::npos || e.find("intersect") != std::string::npos) {
         if (!plc.empty()) msg += " [" + plc + "]";
         throw_data_error("self-intersection", src, 0,
-                         msg + "; the surface intersects itself: repair it (e.g. remove the self-intersections "
-                               "in MeshLab or PyMeshFix) before meshing");
+                         msg +
+                             "; the surface intersects itself: repair it (e.g. remove the self-intersections "
+                             "in MeshLab or PyMeshFix) before meshing");
       }
       throw_data_error("mesh-failed", src, 0, msg + "; check that the surface is closed and does not self-intersect");
     }

@@ -30,8 +30,8 @@ struct GiftiArray {
   Scalar type{};
   std::vector<long long> dims;
   bool column_major = false;
-  std::string bytes;              ///< binary payload (little/big endian per `big_endian`)
-  std::vector<double> ascii;      ///< ASCII payload
+  std::string bytes;          ///< binary payload (little/big endian per `big_endian`)
+  std::vector<double> ascii;  ///< ASCII payload
   bool is_ascii = false;
   bool big_endian = false;
   long line = 0;
@@ -72,9 +72,9 @@ GiftiArray decode_array(const XmlElement& da, const std::string& file) {
   g.intent = need("Intent");
   const std::string& dt = need("DataType");
   static const std::pair<const char*, Scalar> kTypes[] = {
-      {"NIFTI_TYPE_UINT8", Scalar::U8},   {"NIFTI_TYPE_INT8", Scalar::I8},     {"NIFTI_TYPE_INT16", Scalar::I16},
-      {"NIFTI_TYPE_UINT16", Scalar::U16}, {"NIFTI_TYPE_INT32", Scalar::I32},   {"NIFTI_TYPE_UINT32", Scalar::U32},
-      {"NIFTI_TYPE_INT64", Scalar::I64},  {"NIFTI_TYPE_UINT64", Scalar::U64},  {"NIFTI_TYPE_FLOAT32", Scalar::F32},
+      {"NIFTI_TYPE_UINT8", Scalar::U8},   {"NIFTI_TYPE_INT8", Scalar::I8},    {"NIFTI_TYPE_INT16", Scalar::I16},
+      {"NIFTI_TYPE_UINT16", Scalar::U16}, {"NIFTI_TYPE_INT32", Scalar::I32},  {"NIFTI_TYPE_UINT32", Scalar::U32},
+      {"NIFTI_TYPE_INT64", Scalar::I64},  {"NIFTI_TYPE_UINT64", Scalar::U64}, {"NIFTI_TYPE_FLOAT32", Scalar::F32},
       {"NIFTI_TYPE_FLOAT64", Scalar::F64}};
   bool found = false;
   for (const auto& [n, s] : kTypes)
@@ -142,8 +142,8 @@ GiftiArray decode_array(const XmlElement& da, const std::string& file) {
     // refused before allocating the output.
     if (want > 1032 * z.size() + 1024) {
       throw_data_error("count-mismatch", file, data->line,
-                       "Dim/DataType declare " + std::to_string(want) + " bytes, more than " + std::to_string(z.size()) +
-                           " compressed bytes can hold; the Dim attributes are wrong");
+                       "Dim/DataType declare " + std::to_string(want) + " bytes, more than " +
+                           std::to_string(z.size()) + " compressed bytes can hold; the Dim attributes are wrong");
     }
     g.bytes = io_detail::inflate_exact(z, want, file, data->text_line);
   } else {
@@ -160,7 +160,8 @@ GiftiArray decode_array(const XmlElement& da, const std::string& file) {
 std::vector<GiftiArray> read_arrays(const std::string& path) {
   const std::string text = io_detail::read_whole_file(path);
   const XmlElement root = io_detail::parse_xml(text, path);
-  if (root.name != "GIFTI") throw_data_error("bad-format", path, root.line, "root element is <" + root.name + ">, expected <GIFTI>");
+  if (root.name != "GIFTI")
+    throw_data_error("bad-format", path, root.line, "root element is <" + root.name + ">, expected <GIFTI>");
   std::vector<GiftiArray> arrays;
   for (const XmlElement* da : root.children_named("DataArray")) arrays.push_back(decode_array(*da, path));
   if (const std::string* nda = root.attr("NumberOfDataArrays")) {
@@ -182,7 +183,8 @@ SurfaceMesh read_gifti_surface(const std::string& path) {
   for (const auto& a : arrays) {
     if (a.intent != "NIFTI_INTENT_POINTSET" && a.intent != "NIFTI_INTENT_TRIANGLE") continue;
     const GiftiArray*& slot = a.intent == "NIFTI_INTENT_POINTSET" ? P : T;
-    if (slot) throw_data_error("bad-format", path, a.line, "a second " + a.intent + " array; a surface file holds one of each");
+    if (slot)
+      throw_data_error("bad-format", path, a.line, "a second " + a.intent + " array; a surface file holds one of each");
     slot = &a;
   }
   if (!P || !T) {
@@ -193,7 +195,8 @@ SurfaceMesh read_gifti_surface(const std::string& path) {
   if (P->dims.size() != 2 || P->dims[1] != 3) throw_data_error("bad-format", path, P->line, "POINTSET must be #V x 3");
   if (T->dims.size() != 2 || T->dims[1] != 3) throw_data_error("bad-format", path, T->line, "TRIANGLE must be #F x 3");
   if (io_detail::scalar_is_float(T->type) && !T->is_ascii) {
-    throw_data_error("bad-format", path, T->line, "TRIANGLE array has a floating-point DataType; expected NIFTI_TYPE_INT32");
+    throw_data_error("bad-format", path, T->line,
+                     "TRIANGLE array has a floating-point DataType; expected NIFTI_TYPE_INT32");
   }
   SurfaceMesh s;
   s.source = path;
@@ -204,8 +207,9 @@ SurfaceMesh read_gifti_surface(const std::string& path) {
     for (std::size_t k = 0; k < 3; ++k) {
       const double v = P->at(P->idx(i, k));
       if (!std::isfinite(v)) {
-        throw_data_error("nan-coordinate", path, P->line,
-                         "vertex " + std::to_string(i) + " (0-based) has a non-finite coordinate; every coordinate must be finite");
+        throw_data_error(
+            "nan-coordinate", path, P->line,
+            "vertex " + std::to_string(i) + " (0-based) has a non-finite coordinate; every coordinate must be finite");
       }
       s.V(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = v;
     }
@@ -216,7 +220,8 @@ SurfaceMesh read_gifti_surface(const std::string& path) {
       if (v < 0 || v >= static_cast<long long>(nv)) {
         throw_data_error("index-range", path, T->line,
                          "triangle " + std::to_string(f) + " refers to vertex " + std::to_string(v) +
-                             " but vertex indices run from 0 to " + std::to_string(static_cast<long long>(nv) - 1) + " (0-based)");
+                             " but vertex indices run from 0 to " + std::to_string(static_cast<long long>(nv) - 1) +
+                             " (0-based)");
       }
       s.F(static_cast<Eigen::Index>(f), static_cast<Eigen::Index>(k)) = static_cast<index_t>(v);
     }
@@ -265,12 +270,14 @@ void append_array(std::string& out, const char* intent, const char* dtype, std::
   out += intent;
   out += "\" DataType=\"";
   out += dtype;
-  out += "\" ArrayIndexingOrder=\"RowMajorOrder\" Dimensionality=\"" + std::to_string(dim1 > 0 ? 2 : 1) +
-         "\" Dim0=\"" + std::to_string(dim0) + "\"";
+  out += "\" ArrayIndexingOrder=\"RowMajorOrder\" Dimensionality=\"" + std::to_string(dim1 > 0 ? 2 : 1) + "\" Dim0=\"" +
+         std::to_string(dim0) + "\"";
   if (dim1 > 0) out += " Dim1=\"" + std::to_string(dim1) + "\"";
   out += " Encoding=\"Base64Binary\" Endian=\"LittleEndian\" ExternalFileName=\"\" ExternalFileOffset=\"\">\n";
-  if (name.empty()) out += "<MetaData/>\n";
-  else out += "<MetaData><MD><Name>" + cdata("Name") + "</Name><Value>" + cdata(name) + "</Value></MD></MetaData>\n";
+  if (name.empty())
+    out += "<MetaData/>\n";
+  else
+    out += "<MetaData><MD><Name>" + cdata("Name") + "</Name><Value>" + cdata(name) + "</Value></MD></MetaData>\n";
   if (coordsys) {
     out += "<CoordinateSystemTransformMatrix><DataSpace>" + cdata("NIFTI_XFORM_UNKNOWN") +
            "</DataSpace><TransformedSpace>" + cdata("NIFTI_XFORM_UNKNOWN") +
@@ -289,7 +296,8 @@ void write_gifti_surface(const SurfaceMesh& s, const std::string& path, GiftiPre
   if (precision == GiftiPrecision::Float32) {
     std::vector<float> v(nv * 3);
     for (std::size_t i = 0; i < nv; ++i)
-      for (int k = 0; k < 3; ++k) v[3 * i + static_cast<std::size_t>(k)] = static_cast<float>(s.V(static_cast<Eigen::Index>(i), k));
+      for (int k = 0; k < 3; ++k)
+        v[3 * i + static_cast<std::size_t>(k)] = static_cast<float>(s.V(static_cast<Eigen::Index>(i), k));
     pos = io_detail::base64_encode(v.data(), v.size() * sizeof(float));
   } else {
     std::vector<double> v(nv * 3);
@@ -301,12 +309,14 @@ void write_gifti_surface(const SurfaceMesh& s, const std::string& path, GiftiPre
   for (std::size_t f = 0; f < nf; ++f)
     for (int k = 0; k < 3; ++k) tri[3 * f + static_cast<std::size_t>(k)] = s.F(static_cast<Eigen::Index>(f), k);
   std::string out = gifti_header(2);
-  append_array(out, "NIFTI_INTENT_POINTSET", precision == GiftiPrecision::Float32 ? "NIFTI_TYPE_FLOAT32" : "NIFTI_TYPE_FLOAT64",
-               nv, 3, pos, "", true);
+  append_array(out, "NIFTI_INTENT_POINTSET",
+               precision == GiftiPrecision::Float32 ? "NIFTI_TYPE_FLOAT32" : "NIFTI_TYPE_FLOAT64", nv, 3, pos, "",
+               true);
   append_array(out, "NIFTI_INTENT_TRIANGLE", "NIFTI_TYPE_INT32", nf, 3,
                io_detail::base64_encode(tri.data(), tri.size() * sizeof(std::int32_t)), "", false);
   out += "</GIFTI>\n";
-  write_file_atomically(path, [&](std::ostream& os) { os.write(out.data(), static_cast<std::streamsize>(out.size())); });
+  write_file_atomically(path,
+                        [&](std::ostream& os) { os.write(out.data(), static_cast<std::streamsize>(out.size())); });
 }
 
 void write_gifti_textures(const std::vector<SurfaceTexture>& textures, const std::string& path) {
@@ -324,7 +334,8 @@ void write_gifti_textures(const std::vector<SurfaceTexture>& textures, const std
                  io_detail::base64_encode(v.data(), v.size() * sizeof(float)), t.name, false);
   }
   out += "</GIFTI>\n";
-  write_file_atomically(path, [&](std::ostream& os) { os.write(out.data(), static_cast<std::streamsize>(out.size())); });
+  write_file_atomically(path,
+                        [&](std::ostream& os) { os.write(out.data(), static_cast<std::streamsize>(out.size())); });
 }
 
 }  // namespace cf

@@ -162,8 +162,7 @@ long long parse_int(std::string_view tok, const std::string& file, long line, st
   auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
   if (t.empty() || ec != std::errc() || p != t.data() + t.size()) {
     if (ec == std::errc::result_out_of_range) {
-      throw_data_error("too-large", file, line,
-                       std::string(what) + " " + quoted(tok) + " does not fit in 64 bits");
+      throw_data_error("too-large", file, line, std::string(what) + " " + quoted(tok) + " does not fit in 64 bits");
     }
     throw_data_error("bad-number", file, line,
                      "expected an integer for " + std::string(what) + ", found " + quoted(tok) +
@@ -172,8 +171,8 @@ long long parse_int(std::string_view tok, const std::string& file, long line, st
   return v;
 }
 
-void check_count(long long n, const std::string& file, long line, std::string_view what,
-                 std::size_t remaining, std::size_t min_bytes_each) {
+void check_count(long long n, const std::string& file, long line, std::string_view what, std::size_t remaining,
+                 std::size_t min_bytes_each) {
   if (n < 0) {
     throw_data_error("bad-number", file, line,
                      std::string(what) + " is negative (" + std::to_string(n) + "); it must be >= 0");
@@ -184,11 +183,10 @@ void check_count(long long n, const std::string& file, long line, std::string_vi
                          std::to_string(kMaxMeshEntities) +
                          " (refused before allocating); check the header or split the mesh");
   }
-  if (min_bytes_each > 0 && static_cast<unsigned long long>(n) >
-                                static_cast<unsigned long long>(remaining) / min_bytes_each) {
+  if (min_bytes_each > 0 &&
+      static_cast<unsigned long long>(n) > static_cast<unsigned long long>(remaining) / min_bytes_each) {
     throw_data_error("truncated", file, line,
-                     std::string(what) + " " + std::to_string(n) + " cannot fit in the " +
-                         std::to_string(remaining) +
+                     std::string(what) + " " + std::to_string(n) + " cannot fit in the " + std::to_string(remaining) +
                          " bytes that follow (at least " + std::to_string(min_bytes_each) +
                          " bytes each); the file is truncated or the count is wrong");
   }
@@ -265,8 +263,7 @@ std::string base64_decode(std::string_view text, const std::string& file, long l
   return out;
 }
 
-std::string inflate_exact(std::string_view compressed, std::size_t expected, const std::string& file,
-                          long line) {
+std::string inflate_exact(std::string_view compressed, std::size_t expected, const std::string& file, long line) {
   std::string out(expected, '\0');
   z_stream zs{};
   // 15 + 32: accept both zlib and gzip headers (GIFTI writers differ).
@@ -320,8 +317,7 @@ class XmlParser {
     skip_misc();
     if (pos_ < d_.size()) {
       throw_data_error("trailing-garbage", file_, line_,
-                       "content after the closing tag of the root element <" + root.name +
-                           ">; remove it");
+                       "content after the closing tag of the root element <" + root.name + ">; remove it");
     }
     return root;
   }
@@ -385,12 +381,18 @@ class XmlParser {
       std::size_t semi = v.find(';', i);
       if (semi == std::string_view::npos) fail("'&' without ';' in an attribute value");
       std::string_view ent = v.substr(i + 1, semi - i - 1);
-      if (ent == "amp") r += '&';
-      else if (ent == "lt") r += '<';
-      else if (ent == "gt") r += '>';
-      else if (ent == "quot") r += '"';
-      else if (ent == "apos") r += '\'';
-      else fail("unknown XML entity '&" + std::string(ent) + ";'");
+      if (ent == "amp")
+        r += '&';
+      else if (ent == "lt")
+        r += '<';
+      else if (ent == "gt")
+        r += '>';
+      else if (ent == "quot")
+        r += '"';
+      else if (ent == "apos")
+        r += '\'';
+      else
+        fail("unknown XML entity '&" + std::string(ent) + ";'");
       i = semi;
     }
     return r;
@@ -434,16 +436,15 @@ class XmlParser {
     el.text_line = line_;
     for (;;) {
       if (pos_ >= d_.size()) {
-        throw_data_error("truncated", file_, line_,
-                         "file ends before </" + el.name + "> (element opened on line " +
-                             std::to_string(el.line) + ")");
+        throw_data_error(
+            "truncated", file_, line_,
+            "file ends before </" + el.name + "> (element opened on line " + std::to_string(el.line) + ")");
       }
       if (starts("</")) {
         advance(2);
         std::string n = parse_name();
         if (n != el.name) {
-          fail("closing tag </" + n + "> does not match <" + el.name + "> opened on line " +
-               std::to_string(el.line));
+          fail("closing tag </" + n + "> does not match <" + el.name + "> opened on line " + std::to_string(el.line));
         }
         skip_ws();
         if (pos_ >= d_.size() || d_[pos_] != '>') fail("malformed closing tag </" + n);
@@ -466,8 +467,10 @@ class XmlParser {
         std::size_t e = d_.find('<', pos_);
         if (e == std::string_view::npos) e = d_.size();
         std::string_view chunk = d_.substr(pos_, e - pos_);
-        if (chunk.find('&') != std::string_view::npos) el.text += decode_entities(chunk);
-        else el.text.append(chunk);
+        if (chunk.find('&') != std::string_view::npos)
+          el.text += decode_entities(chunk);
+        else
+          el.text.append(chunk);
         advance(e - pos_);
       }
     }
@@ -480,9 +483,7 @@ class XmlParser {
 };
 }  // namespace
 
-XmlElement parse_xml(std::string_view data, const std::string& file) {
-  return XmlParser(data, file).parse_document();
-}
+XmlElement parse_xml(std::string_view data, const std::string& file) { return XmlParser(data, file).parse_document(); }
 
 // ------------------------------------------------------------------ triangles
 MatX3i drop_interface_triangles(const MatX4i& tets, const std::vector<std::array<index_t, 3>>& tris) {
@@ -527,10 +528,20 @@ namespace cf::io_detail {
 
 std::size_t scalar_size(Scalar s) {
   switch (s) {
-    case Scalar::I8: case Scalar::U8: return 1;
-    case Scalar::I16: case Scalar::U16: return 2;
-    case Scalar::I32: case Scalar::U32: case Scalar::F32: return 4;
-    case Scalar::I64: case Scalar::U64: case Scalar::F64: return 8;
+    case Scalar::I8:
+    case Scalar::U8:
+      return 1;
+    case Scalar::I16:
+    case Scalar::U16:
+      return 2;
+    case Scalar::I32:
+    case Scalar::U32:
+    case Scalar::F32:
+      return 4;
+    case Scalar::I64:
+    case Scalar::U64:
+    case Scalar::F64:
+      return 8;
   }
   return 0;
 }
@@ -550,34 +561,52 @@ T load_scalar(const char* bytes, std::size_t i, bool big_endian) {
 
 double scalar_as_double(const char* bytes, std::size_t i, Scalar s, bool be) {
   switch (s) {
-    case Scalar::I8: return load_scalar<std::int8_t>(bytes, i, be);
-    case Scalar::U8: return load_scalar<std::uint8_t>(bytes, i, be);
-    case Scalar::I16: return load_scalar<std::int16_t>(bytes, i, be);
-    case Scalar::U16: return load_scalar<std::uint16_t>(bytes, i, be);
-    case Scalar::I32: return load_scalar<std::int32_t>(bytes, i, be);
-    case Scalar::U32: return load_scalar<std::uint32_t>(bytes, i, be);
-    case Scalar::I64: return static_cast<double>(load_scalar<std::int64_t>(bytes, i, be));
-    case Scalar::U64: return static_cast<double>(load_scalar<std::uint64_t>(bytes, i, be));
-    case Scalar::F32: return load_scalar<float>(bytes, i, be);
-    case Scalar::F64: return load_scalar<double>(bytes, i, be);
+    case Scalar::I8:
+      return load_scalar<std::int8_t>(bytes, i, be);
+    case Scalar::U8:
+      return load_scalar<std::uint8_t>(bytes, i, be);
+    case Scalar::I16:
+      return load_scalar<std::int16_t>(bytes, i, be);
+    case Scalar::U16:
+      return load_scalar<std::uint16_t>(bytes, i, be);
+    case Scalar::I32:
+      return load_scalar<std::int32_t>(bytes, i, be);
+    case Scalar::U32:
+      return load_scalar<std::uint32_t>(bytes, i, be);
+    case Scalar::I64:
+      return static_cast<double>(load_scalar<std::int64_t>(bytes, i, be));
+    case Scalar::U64:
+      return static_cast<double>(load_scalar<std::uint64_t>(bytes, i, be));
+    case Scalar::F32:
+      return load_scalar<float>(bytes, i, be);
+    case Scalar::F64:
+      return load_scalar<double>(bytes, i, be);
   }
   return 0.0;
 }
 
 long long scalar_as_int(const char* bytes, std::size_t i, Scalar s, bool be) {
   switch (s) {
-    case Scalar::I8: return load_scalar<std::int8_t>(bytes, i, be);
-    case Scalar::U8: return load_scalar<std::uint8_t>(bytes, i, be);
-    case Scalar::I16: return load_scalar<std::int16_t>(bytes, i, be);
-    case Scalar::U16: return load_scalar<std::uint16_t>(bytes, i, be);
-    case Scalar::I32: return load_scalar<std::int32_t>(bytes, i, be);
-    case Scalar::U32: return load_scalar<std::uint32_t>(bytes, i, be);
-    case Scalar::I64: return load_scalar<std::int64_t>(bytes, i, be);
+    case Scalar::I8:
+      return load_scalar<std::int8_t>(bytes, i, be);
+    case Scalar::U8:
+      return load_scalar<std::uint8_t>(bytes, i, be);
+    case Scalar::I16:
+      return load_scalar<std::int16_t>(bytes, i, be);
+    case Scalar::U16:
+      return load_scalar<std::uint16_t>(bytes, i, be);
+    case Scalar::I32:
+      return load_scalar<std::int32_t>(bytes, i, be);
+    case Scalar::U32:
+      return load_scalar<std::uint32_t>(bytes, i, be);
+    case Scalar::I64:
+      return load_scalar<std::int64_t>(bytes, i, be);
     case Scalar::U64: {
       const std::uint64_t u = load_scalar<std::uint64_t>(bytes, i, be);
       return u > static_cast<std::uint64_t>(std::numeric_limits<long long>::max()) ? -1 : static_cast<long long>(u);
     }
-    case Scalar::F32: case Scalar::F64: {
+    case Scalar::F32:
+    case Scalar::F64: {
       const double d = scalar_as_double(bytes, i, s, be);
       // Non-integral (or out of range) float used as an index: report as -1 (out of range).
       if (!(d >= -9.2e18 && d <= 9.2e18) || d != std::floor(d)) return -1;

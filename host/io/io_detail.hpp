@@ -82,8 +82,7 @@ class TokenReader {
 double parse_double(std::string_view tok, const std::string& file, long line, std::string_view what);
 
 /// parse_double that also refuses NaN/Inf (kind "nan-coordinate").
-double parse_coordinate(std::string_view tok, const std::string& file, long line,
-                        std::string_view what);
+double parse_coordinate(std::string_view tok, const std::string& file, long line, std::string_view what);
 
 /// Fast paths for the hot loops: true when `tok` is entirely a finite double / an int64
 /// (no leading '+', no range error). Callers fall back to parse_coordinate / parse_int, which
@@ -107,8 +106,8 @@ long long parse_count(std::string_view tok, const std::string& file, long line, 
                       std::size_t remaining, std::size_t min_bytes_each);
 
 /// Same checks for a count that was read from binary data.
-void check_count(long long n, const std::string& file, long line, std::string_view what,
-                 std::size_t remaining, std::size_t min_bytes_each);
+void check_count(long long n, const std::string& file, long line, std::string_view what, std::size_t remaining,
+                 std::size_t min_bytes_each);
 
 /// Base64 (RFC 4648, standard alphabet, '=' padding). Hand-written: no base64 library is in
 /// the dependency list and the algorithm is a few lines. Decoding skips whitespace and throws
@@ -117,8 +116,7 @@ std::string base64_encode(const void* data, std::size_t n);
 std::string base64_decode(std::string_view text, const std::string& file, long line);
 
 /// zlib/gzip inflate (GIFTI GZipBase64Binary). `expected` is the exact decompressed size.
-std::string inflate_exact(std::string_view compressed, std::size_t expected, const std::string& file,
-                          long line);
+std::string inflate_exact(std::string_view compressed, std::size_t expected, const std::string& file, long line);
 
 /// A minimal XML scanner for VTU and GIFTI. Hand-written because no XML library is in the
 /// dependency list; it handles exactly what those formats use: <?..?> declarations,
@@ -128,9 +126,9 @@ std::string inflate_exact(std::string_view compressed, std::size_t expected, con
 struct XmlElement {
   std::string name;
   std::vector<std::pair<std::string, std::string>> attrs;
-  long line = 0;                 ///< line of the start tag
-  std::string text;              ///< concatenated direct text/CDATA content (raw, untrimmed)
-  long text_line = 0;            ///< line where the content starts (right after the start tag)
+  long line = 0;       ///< line of the start tag
+  std::string text;    ///< concatenated direct text/CDATA content (raw, untrimmed)
+  long text_line = 0;  ///< line where the content starts (right after the start tag)
   std::vector<XmlElement> children;
   /// Attribute value or nullptr.
   const std::string* attr(std::string_view key) const;

@@ -48,11 +48,16 @@ TetMesh read_tet_mesh_with_info(const std::string& path, MeshFormat fmt, MeshSou
   if (fmt == MeshFormat::Auto) fmt = detect_mesh_format(path);
   const std::string data = read_whole_file(path);
   switch (fmt) {
-    case MeshFormat::Netgen: return parse_netgen(data, path, info);
-    case MeshFormat::Medit: return parse_medit(data, path, info);
-    case MeshFormat::Gmsh: return parse_gmsh(data, path, info);
-    case MeshFormat::Vtu: return parse_vtu(data, path, info);
-    case MeshFormat::Auto: break;
+    case MeshFormat::Netgen:
+      return parse_netgen(data, path, info);
+    case MeshFormat::Medit:
+      return parse_medit(data, path, info);
+    case MeshFormat::Gmsh:
+      return parse_gmsh(data, path, info);
+    case MeshFormat::Vtu:
+      return parse_vtu(data, path, info);
+    case MeshFormat::Auto:
+      break;
   }
   throw_data_error("unsupported", path, 0, "no reader for this format");
 }
@@ -64,17 +69,15 @@ TetMesh read_tet_mesh(const std::string& path, MeshFormat fmt) {
   return io_detail::read_tet_mesh_with_info(path, fmt, info);
 }
 
-TetMesh load_tet_mesh(const std::string& path, const ValidateOptions& opt) {
-  return load_tet_mesh(path, opt, nullptr);
-}
+TetMesh load_tet_mesh(const std::string& path, const ValidateOptions& opt) { return load_tet_mesh(path, opt, nullptr); }
 
 TetMesh load_tet_mesh(const std::string& path, const ValidateOptions& opt, ValidateReport* report) {
   MeshSourceInfo info;
   TetMesh m = io_detail::read_tet_mesh_with_info(path, MeshFormat::Auto, info);
   const ValidateReport rep = validate_tet_mesh(m, opt, info);
   if (rep.reoriented > 0) {
-    spdlog::info("{}: reoriented {} of {} tets (negative signed volume in file order; last two node ids swapped)",
-                 path, rep.reoriented, m.num_tets());
+    spdlog::info("{}: reoriented {} of {} tets (negative signed volume in file order; last two node ids swapped)", path,
+                 rep.reoriented, m.num_tets());
   }
   if (report) *report = rep;
   return m;
@@ -99,7 +102,8 @@ std::string netgen_text(const TetMesh& mesh, const TetSurface& surf) {
   append_int(out, mesh.num_tets());
   out += '\n';
   for (index_t e = 0; e < mesh.num_tets(); ++e) {
-    append_int(out, static_cast<std::size_t>(e) < mesh.tet_domain.size() ? mesh.tet_domain[static_cast<std::size_t>(e)] : 1);
+    append_int(out,
+               static_cast<std::size_t>(e) < mesh.tet_domain.size() ? mesh.tet_domain[static_cast<std::size_t>(e)] : 1);
     for (int k = 0; k < 4; ++k) {
       out += ' ';
       append_int(out, static_cast<long long>(mesh.tets(e, k)) + 1);
@@ -111,7 +115,8 @@ std::string netgen_text(const TetMesh& mesh, const TetSurface& surf) {
   out += '\n';
   for (index_t f = 0; f < s.num_faces(); ++f) {
     const index_t t = surf.face_tet[static_cast<std::size_t>(f)].v;
-    append_int(out, static_cast<std::size_t>(t) < mesh.tet_domain.size() ? mesh.tet_domain[static_cast<std::size_t>(t)] : 1);
+    append_int(out,
+               static_cast<std::size_t>(t) < mesh.tet_domain.size() ? mesh.tet_domain[static_cast<std::size_t>(t)] : 1);
     for (int k = 0; k < 3; ++k) {
       out += ' ';
       append_int(out, static_cast<long long>(surf.surf_to_node[static_cast<std::size_t>(s.F(f, k))].v) + 1);
@@ -140,7 +145,8 @@ std::string medit_text(const TetMesh& mesh, const TetSurface& surf) {
       append_int(out, static_cast<long long>(mesh.tets(e, k)) + 1);
       out += ' ';
     }
-    append_int(out, static_cast<std::size_t>(e) < mesh.tet_domain.size() ? mesh.tet_domain[static_cast<std::size_t>(e)] : 1);
+    append_int(out,
+               static_cast<std::size_t>(e) < mesh.tet_domain.size() ? mesh.tet_domain[static_cast<std::size_t>(e)] : 1);
     out += '\n';
   }
   const SurfaceMesh& s = surf.surface;
@@ -178,7 +184,8 @@ std::string gmsh22_text(const TetMesh& mesh, const TetSurface& surf) {
   out += '\n';
   long long tag = 1;
   for (index_t e = 0; e < mesh.num_tets(); ++e, ++tag) {
-    const int d = static_cast<std::size_t>(e) < mesh.tet_domain.size() ? mesh.tet_domain[static_cast<std::size_t>(e)] : 1;
+    const int d =
+        static_cast<std::size_t>(e) < mesh.tet_domain.size() ? mesh.tet_domain[static_cast<std::size_t>(e)] : 1;
     append_int(out, tag);
     out += " 4 2 ";
     append_int(out, d);
@@ -208,10 +215,14 @@ std::string gmsh22_text(const TetMesh& mesh, const TetSurface& surf) {
 void write_tet_mesh(const TetMesh& mesh, const std::string& path, MeshFormat fmt,
                     const std::vector<MeshField>& point_data, const std::vector<MeshField>& cell_data) {
   if (fmt == MeshFormat::Auto) {
-    if (ends_with_ci(path, ".mesh")) fmt = MeshFormat::Netgen;
-    else if (ends_with_ci(path, ".vtu")) fmt = MeshFormat::Vtu;
-    else if (ends_with_ci(path, ".msh")) fmt = MeshFormat::Gmsh;
-    else throw UsageError(path + ": unknown tet-mesh output extension; use .mesh (Netgen neutral), .msh or .vtu");
+    if (ends_with_ci(path, ".mesh"))
+      fmt = MeshFormat::Netgen;
+    else if (ends_with_ci(path, ".vtu"))
+      fmt = MeshFormat::Vtu;
+    else if (ends_with_ci(path, ".msh"))
+      fmt = MeshFormat::Gmsh;
+    else
+      throw UsageError(path + ": unknown tet-mesh output extension; use .mesh (Netgen neutral), .msh or .vtu");
   }
   if (fmt == MeshFormat::Vtu) {
     write_vtu(mesh, path, VtuEncoding::Base64, point_data, cell_data);
@@ -221,10 +232,11 @@ void write_tet_mesh(const TetMesh& mesh, const std::string& path, MeshFormat fmt
     throw UsageError(path + ": point/cell data can only be written to .vtu; choose a .vtu output");
   }
   const TetSurface surf = extract_surface(mesh);
-  const std::string text = fmt == MeshFormat::Netgen ? netgen_text(mesh, surf)
+  const std::string text = fmt == MeshFormat::Netgen  ? netgen_text(mesh, surf)
                            : fmt == MeshFormat::Medit ? medit_text(mesh, surf)
                                                       : gmsh22_text(mesh, surf);
-  write_file_atomically(path, [&](std::ostream& os) { os.write(text.data(), static_cast<std::streamsize>(text.size())); });
+  write_file_atomically(path,
+                        [&](std::ostream& os) { os.write(text.data(), static_cast<std::streamsize>(text.size())); });
 }
 
 }  // namespace cf

@@ -44,7 +44,6 @@ struct MeshField {
 /// medit==true, .vtu -> VTU). Atomic (temp file + rename). Netgen output writes 1-based ids,
 /// full precision (%.17g), and the boundary triangles from extract_surface.
 void write_tet_mesh(const TetMesh& mesh, const std::string& path, MeshFormat fmt = MeshFormat::Auto,
-                    const std::vector<MeshField>& point_data = {},
-                    const std::vector<MeshField>& cell_data = {});
+                    const std::vector<MeshField>& point_data = {}, const std::vector<MeshField>& cell_data = {});
 
 }  // namespace cf

@@ -17,8 +17,8 @@ namespace {
 
 // Nodes per element type (gmsh's MElement numbering); 0 = unknown type.
 int nodes_per_element(long long type) {
-  static constexpr int kNodes[] = {0,  2,  3,  4,  4,  8,  6,  5,  3,  6,  9,  10, 27, 18, 14, 1,
-                                   8,  20, 15, 13, 9,  10, 12, 15, 15, 21, 4,  5,  6,  20, 35, 56};
+  static constexpr int kNodes[] = {0, 2,  3,  4,  4, 8,  6,  5,  3,  6,  9, 10, 27, 18, 14, 1,
+                                   8, 20, 15, 13, 9, 10, 12, 15, 15, 21, 4, 5,  6,  20, 35, 56};
   if (type >= 1 && type < static_cast<long long>(std::size(kNodes))) return kNodes[type];
   if (type == 92) return 64;
   if (type == 93) return 125;
@@ -26,8 +26,22 @@ int nodes_per_element(long long type) {
 }
 bool is_volume_type(long long type) {
   switch (type) {
-    case 4: case 5: case 6: case 7: case 11: case 12: case 13: case 14: case 17: case 18: case 19:
-    case 29: case 30: case 31: case 92: case 93:
+    case 4:
+    case 5:
+    case 6:
+    case 7:
+    case 11:
+    case 12:
+    case 13:
+    case 14:
+    case 17:
+    case 18:
+    case 19:
+    case 29:
+    case 30:
+    case 31:
+    case 92:
+    case 93:
       return true;
     default:
       return false;
@@ -78,18 +92,17 @@ void need_tokens(LineReader& lr, std::size_t n, const char* layout, bool at_leas
   if (at_least ? have < n : have != n) {
     const bool section_end = have >= 1 && !lr.tokens()[0].empty() && lr.tokens()[0][0] == '$';
     throw_data_error(section_end ? "count-mismatch" : "bad-format", lr.file(), lr.line(),
-                     "expected " + std::string(at_least ? "at least " : "") + std::to_string(n) + " values (" +
-                         layout + "), found " + std::to_string(have) +
-                         (section_end ? " (section ends early: the declared count is larger than the records)"
-                                      : ""));
+                     "expected " + std::string(at_least ? "at least " : "") + std::to_string(n) + " values (" + layout +
+                         "), found " + std::to_string(have) +
+                         (section_end ? " (section ends early: the declared count is larger than the records)" : ""));
   }
 }
 void expect_end(LineReader& lr, const char* end_tag) {
   need_line(lr, end_tag);
   if (lr.tokens().size() != 1 || lr.tokens()[0] != end_tag) {
-    throw_data_error("count-mismatch", lr.file(), lr.line(),
-                     std::string("expected ") + end_tag +
-                         " here; the section has more records than its header declares");
+    throw_data_error(
+        "count-mismatch", lr.file(), lr.line(),
+        std::string("expected ") + end_tag + " here; the section has more records than its header declares");
   }
 }
 
@@ -107,14 +120,16 @@ void add_element(Builder& b, long long type, long long etag, int domain, const s
                  LineReader& lr) {
   if (type == 4) {
     std::array<index_t, 4> t{};
-    for (int k = 0; k < 4; ++k) t[static_cast<std::size_t>(k)] = map_node(b, nodes[static_cast<std::size_t>(k)], lr, etag);
+    for (int k = 0; k < 4; ++k)
+      t[static_cast<std::size_t>(k)] = map_node(b, nodes[static_cast<std::size_t>(k)], lr, etag);
     b.tets.push_back(t);
     b.dom.push_back(domain);
     b.tet_line.push_back(lr.line());
     b.tet_tag.push_back(etag);
   } else if (type == 2) {
     std::array<index_t, 3> t{};
-    for (int k = 0; k < 3; ++k) t[static_cast<std::size_t>(k)] = map_node(b, nodes[static_cast<std::size_t>(k)], lr, etag);
+    for (int k = 0; k < 3; ++k)
+      t[static_cast<std::size_t>(k)] = map_node(b, nodes[static_cast<std::size_t>(k)], lr, etag);
     b.tris.push_back(t);
   } else if (is_volume_type(type)) {
     throw_data_error("unsupported", lr.file(), lr.line(),
@@ -164,8 +179,8 @@ void read_elements_v2(LineReader& lr, Builder& b) {
     if (ntags < 0 || ntags > 64 || t.size() != static_cast<std::size_t>(3 + ntags + nn)) {
       throw_data_error("bad-format", lr.file(), lr.line(),
                        "element " + std::to_string(etag) + " of type " + std::to_string(type) + " with " +
-                           std::to_string(ntags) + " tags needs " + std::to_string(3 + ntags + nn) +
-                           " values, found " + std::to_string(t.size()));
+                           std::to_string(ntags) + " tags needs " + std::to_string(3 + ntags + nn) + " values, found " +
+                           std::to_string(t.size()));
     }
     int domain = 1;
     if (ntags >= 1) domain = static_cast<int>(parse_int(t[3], lr.file(), lr.line(), "physical tag"));
@@ -217,9 +232,9 @@ void read_nodes_v41(LineReader& lr, Builder& b) {
     total += nb;
   }
   if (total != n) {
-    throw_data_error("count-mismatch", lr.file(), lr.line(),
-                     "the $Nodes header declares " + std::to_string(n) + " nodes but its blocks hold " +
-                         std::to_string(total));
+    throw_data_error(
+        "count-mismatch", lr.file(), lr.line(),
+        "the $Nodes header declares " + std::to_string(n) + " nodes but its blocks hold " + std::to_string(total));
   }
   expect_end(lr, "$EndNodes");
   b.tags.finish(lr.file(), b.node_line);
@@ -241,11 +256,12 @@ void read_elements_v41(LineReader& lr, Builder& b) {
     const long long type = parse_int(t[2], lr.file(), lr.line(), "element type");
     const long long nb = parse_count(t[3], lr.file(), lr.line(), "elements in block", lr.remaining_bytes(), 4);
     const int nn = nodes_per_element(type);
-    if (nn == 0) throw_data_error("unsupported", lr.file(), lr.line(), "unknown gmsh element type " + std::to_string(type));
+    if (nn == 0)
+      throw_data_error("unsupported", lr.file(), lr.line(), "unknown gmsh element type " + std::to_string(type));
     if (total + nb > n) {
-      throw_data_error("count-mismatch", lr.file(), lr.line(),
-                       "element blocks hold more than the " + std::to_string(n) +
-                           " elements the $Elements header declares");
+      throw_data_error(
+          "count-mismatch", lr.file(), lr.line(),
+          "element blocks hold more than the " + std::to_string(n) + " elements the $Elements header declares");
     }
     for (long long i = 0; i < nb; ++i) {
       need_line(lr, "an element record");
@@ -253,7 +269,8 @@ void read_elements_v41(LineReader& lr, Builder& b) {
       const auto& e = lr.tokens();
       const long long etag = parse_int(e[0], lr.file(), lr.line(), "element tag");
       nodes.clear();
-      for (int k = 0; k < nn; ++k) nodes.push_back(parse_int(e[static_cast<std::size_t>(1 + k)], lr.file(), lr.line(), "node tag"));
+      for (int k = 0; k < nn; ++k)
+        nodes.push_back(parse_int(e[static_cast<std::size_t>(1 + k)], lr.file(), lr.line(), "node tag"));
       add_element(b, type, etag, static_cast<int>(etag_entity), nodes, lr);
     }
     total += nb;
@@ -272,7 +289,8 @@ TetMesh parse_gmsh(std::string_view data, const std::string& file, MeshSourceInf
   LineReader lr(data, file);
   if (!lr.next_line()) throw_data_error("empty", file, 1, "the file is empty; expected $MeshFormat");
   if (lr.tokens()[0] != "$MeshFormat") {
-    throw_data_error("bad-format", file, lr.line(), "expected '$MeshFormat' on the first line; is this a gmsh .msh file?");
+    throw_data_error("bad-format", file, lr.line(),
+                     "expected '$MeshFormat' on the first line; is this a gmsh .msh file?");
   }
   need_line(lr, "the format line 'version file-type data-size'");
   need_tokens(lr, 3, "version file-type data-size");
@@ -284,8 +302,10 @@ TetMesh parse_gmsh(std::string_view data, const std::string& file, MeshSourceInf
                      "Mesh.Binary=0, or msh22)");
   }
   int major = 0;
-  if (ver == "2" || ver == "2.0" || ver == "2.1" || ver == "2.2") major = 2;
-  else if (ver == "4.1") major = 4;
+  if (ver == "2" || ver == "2.0" || ver == "2.1" || ver == "2.2")
+    major = 2;
+  else if (ver == "4.1")
+    major = 4;
   else {
     throw_data_error("unsupported", file, lr.line(),
                      "msh version " + ver + " is not supported; re-export as version 4.1 or 2.2 (ASCII)");
@@ -297,8 +317,8 @@ TetMesh parse_gmsh(std::string_view data, const std::string& file, MeshSourceInf
     const std::string_view sec = lr.tokens()[0];
     const long sec_line = lr.line();
     if (sec.empty() || sec[0] != '$' || lr.tokens().size() != 1) {
-      throw_data_error("trailing-garbage", file, lr.line(), "expected a $Section line, found '" +
-                                                                std::string(lr.raw_line().substr(0, 40)) + "'");
+      throw_data_error("trailing-garbage", file, lr.line(),
+                       "expected a $Section line, found '" + std::string(lr.raw_line().substr(0, 40)) + "'");
     }
     if (sec == "$Nodes") {
       if (have_nodes) throw_data_error("bad-format", file, sec_line, "second $Nodes section");

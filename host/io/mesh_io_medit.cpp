@@ -23,12 +23,24 @@ struct SkipSection {
 };
 // Record sizes from the libMeshb keyword table.
 constexpr SkipSection kSkip[] = {
-    {"edges", 3, false},          {"corners", 1, false},          {"ridges", 1, false},
-    {"requiredvertices", 1, false}, {"requirededges", 1, false},  {"requiredtriangles", 1, false},
-    {"requiredtetrahedra", 1, false}, {"quadrilaterals", 5, false}, {"requiredquadrilaterals", 1, false},
-    {"normals", 3, false},        {"normalatvertices", 2, false}, {"normalattrianglevertices", 3, false},
-    {"tangents", 3, false},       {"tangentatvertices", 2, false}, {"tangentatedges", 3, false},
-    {"hexahedra", 9, true},       {"prisms", 7, true},            {"pyramids", 6, true},
+    {"edges", 3, false},
+    {"corners", 1, false},
+    {"ridges", 1, false},
+    {"requiredvertices", 1, false},
+    {"requirededges", 1, false},
+    {"requiredtriangles", 1, false},
+    {"requiredtetrahedra", 1, false},
+    {"quadrilaterals", 5, false},
+    {"requiredquadrilaterals", 1, false},
+    {"normals", 3, false},
+    {"normalatvertices", 2, false},
+    {"normalattrianglevertices", 3, false},
+    {"tangents", 3, false},
+    {"tangentatvertices", 2, false},
+    {"tangentatedges", 3, false},
+    {"hexahedra", 9, true},
+    {"prisms", 7, true},
+    {"pyramids", 6, true},
     {"tetrahedraP2", 11, true},
 };
 
@@ -86,8 +98,9 @@ TetMesh parse_medit(std::string_view data, const std::string& file, MeshSourceIn
     }
     if (kw == "vertices" || kw == "tetrahedra" || kw == "triangles") {
       if (!have_dim) {
-        throw_data_error("bad-format", file, kw_line,
-                         "section '" + std::string(t.cur) + "' before 'Dimension 3'; add 'Dimension 3' after the version");
+        throw_data_error(
+            "bad-format", file, kw_line,
+            "section '" + std::string(t.cur) + "' before 'Dimension 3'; add 'Dimension 3' after the version");
       }
       bool& seen = kw == "vertices" ? have_vertices : kw == "tetrahedra" ? have_tets : have_tris;
       if (seen) throw_data_error("bad-format", file, kw_line, "second '" + std::string(t.cur) + "' section");
@@ -140,8 +153,10 @@ TetMesh parse_medit(std::string_view data, const std::string& file, MeshSourceIn
                                w + " refers to vertex " + std::to_string(v) + " but vertex ids run from 1 to " +
                                    std::to_string(nv) + "; fix the connectivity");
             }
-            if (nidx == 4) m.tets(static_cast<Eigen::Index>(i), k) = static_cast<index_t>(v - 1);
-            else tris[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)] = static_cast<index_t>(v - 1);
+            if (nidx == 4)
+              m.tets(static_cast<Eigen::Index>(i), k) = static_cast<index_t>(v - 1);
+            else
+              tris[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)] = static_cast<index_t>(v - 1);
           }
         }
       }

@@ -20,9 +20,9 @@ constexpr std::size_t kMinNodeBytes = 6, kMinTetBytes = 10, kMinTriBytes = 8;
 
 long long read_count_line(LineReader& lr, const char* what, const char* section, std::size_t min_bytes) {
   if (!lr.next_line()) {
-    throw_data_error("truncated", lr.file(), lr.line(),
-                     std::string("file ends where the ") + what + " was expected; the " + section +
-                         " section is missing");
+    throw_data_error(
+        "truncated", lr.file(), lr.line(),
+        std::string("file ends where the ") + what + " was expected; the " + section + " section is missing");
   }
   if (lr.tokens().size() != 1) {
     throw_data_error("bad-format", lr.file(), lr.line(),
@@ -34,8 +34,7 @@ long long read_count_line(LineReader& lr, const char* what, const char* section,
   return parse_count(lr.tokens()[0], lr.file(), lr.line(), what, lr.remaining_bytes(), min_bytes);
 }
 
-void require_record(LineReader& lr, long long i, long long n, std::size_t ntok, const char* what,
-                    const char* layout) {
+void require_record(LineReader& lr, long long i, long long n, std::size_t ntok, const char* what, const char* layout) {
   if (!lr.next_line()) {
     throw_data_error("truncated", lr.file(), lr.line(),
                      "file ends after " + std::to_string(i) + " of " + std::to_string(n) + " " + what +
@@ -43,12 +42,11 @@ void require_record(LineReader& lr, long long i, long long n, std::size_t ntok, 
   }
   if (lr.tokens().size() != ntok) {
     const bool looks_like_count = lr.tokens().size() == 1;
-    throw_data_error(looks_like_count ? "count-mismatch" : "bad-format", lr.file(), lr.line(),
-                     "expected " + std::to_string(ntok) + " values (" + layout + ") for record " +
-                         std::to_string(i + 1) + " of " + std::to_string(n) + " " + what + ", found " +
-                         std::to_string(lr.tokens().size()) +
-                         (looks_like_count ? "; the declared count is larger than the number of records"
-                                           : "; fix the record"));
+    throw_data_error(
+        looks_like_count ? "count-mismatch" : "bad-format", lr.file(), lr.line(),
+        "expected " + std::to_string(ntok) + " values (" + layout + ") for record " + std::to_string(i + 1) + " of " +
+            std::to_string(n) + " " + what + ", found " + std::to_string(lr.tokens().size()) +
+            (looks_like_count ? "; the declared count is larger than the number of records" : "; fix the record"));
   }
 }
 
@@ -73,8 +71,8 @@ TetMesh parse_netgen(std::string_view data, const std::string& file, MeshSourceI
   }
   if (lr.tokens().size() != 1) {
     throw_data_error("bad-format", file, lr.line(),
-                     "expected the node count alone on the first line, found " +
-                         std::to_string(lr.tokens().size()) + " values; is this a Netgen neutral .mesh file?");
+                     "expected the node count alone on the first line, found " + std::to_string(lr.tokens().size()) +
+                         " values; is this a Netgen neutral .mesh file?");
   }
   const long long nn = parse_count(lr.tokens()[0], file, lr.line(), "node count", lr.remaining_bytes(), kMinNodeBytes);
   m.nodes.resize(static_cast<Eigen::Index>(nn), 3);
@@ -84,7 +82,8 @@ TetMesh parse_netgen(std::string_view data, const std::string& file, MeshSourceI
     for (int k = 0; k < 3; ++k) {
       double v;
       const std::string_view tok = lr.tokens()[static_cast<std::size_t>(k)];
-      if (!fast_double(tok, v)) v = parse_coordinate(tok, file, lr.line(), "coordinate of node " + std::to_string(i + 1));
+      if (!fast_double(tok, v))
+        v = parse_coordinate(tok, file, lr.line(), "coordinate of node " + std::to_string(i + 1));
       m.nodes(static_cast<Eigen::Index>(i), k) = v;
     }
     info.node_line[static_cast<std::size_t>(i)] = lr.line();
@@ -102,9 +101,9 @@ TetMesh parse_netgen(std::string_view data, const std::string& file, MeshSourceI
     for (int k = 0; k < 4; ++k) {
       long long v;
       const std::string_view tok = t[static_cast<std::size_t>(k + 1)];
-      m.tets(static_cast<Eigen::Index>(e), k) =
-          fast_int(tok, v) && v >= 1 && v <= nn ? static_cast<index_t>(v - 1)
-                                                : node_index(tok, lr, nn, ("tet " + std::to_string(e + 1)).c_str());
+      m.tets(static_cast<Eigen::Index>(e), k) = fast_int(tok, v) && v >= 1 && v <= nn
+                                                    ? static_cast<index_t>(v - 1)
+                                                    : node_index(tok, lr, nn, ("tet " + std::to_string(e + 1)).c_str());
     }
     info.tet_line[static_cast<std::size_t>(e)] = lr.line();
   }

@@ -15,7 +15,6 @@
 #include <type_traits>
 
 #include "host/core/atomic_file.hpp"
-
 #include "host/io/io_detail.hpp"
 #include "host/io/vtu.hpp"
 #include "host/mesh/surface_mesh.hpp"
@@ -26,11 +25,11 @@ namespace {
 
 bool parse_scalar_name(const std::string& t, Scalar& s) {
   static const std::pair<const char*, Scalar> kNames[] = {
-      {"Int8", Scalar::I8},     {"UInt8", Scalar::U8},     {"Int16", Scalar::I16},  {"UInt16", Scalar::U16},
-      {"Int32", Scalar::I32},   {"UInt32", Scalar::U32},   {"Int64", Scalar::I64},  {"UInt64", Scalar::U64},
-      {"Float32", Scalar::F32}, {"Float64", Scalar::F64},  {"Char", Scalar::I8},    {"UChar", Scalar::U8},
-      {"Short", Scalar::I16},   {"UShort", Scalar::U16},   {"Int", Scalar::I32},    {"UInt", Scalar::U32},
-      {"Long", Scalar::I64},    {"ULong", Scalar::U64},    {"Float", Scalar::F32},  {"Double", Scalar::F64}};
+      {"Int8", Scalar::I8},     {"UInt8", Scalar::U8},    {"Int16", Scalar::I16}, {"UInt16", Scalar::U16},
+      {"Int32", Scalar::I32},   {"UInt32", Scalar::U32},  {"Int64", Scalar::I64}, {"UInt64", Scalar::U64},
+      {"Float32", Scalar::F32}, {"Float64", Scalar::F64}, {"Char", Scalar::I8},   {"UChar", Scalar::U8},
+      {"Short", Scalar::I16},   {"UShort", Scalar::U16},  {"Int", Scalar::I32},   {"UInt", Scalar::U32},
+      {"Long", Scalar::I64},    {"ULong", Scalar::U64},   {"Float", Scalar::F32}, {"Double", Scalar::F64}};
   for (const auto& [n, v] : kNames)
     if (t == n) {
       s = v;
@@ -59,16 +58,19 @@ ArrayValues read_data_array(const XmlElement& da, std::size_t expected, bool as_
   const std::string* format = da.attr("format");
   Scalar s{};
   if (!type || !parse_scalar_name(*type, s)) {
-    throw_data_error("bad-format", ctx.file, da.line,
-                     std::string(what) + ": DataArray has no or an unknown type attribute ('" + (type ? *type : "") + "')");
+    throw_data_error(
+        "bad-format", ctx.file, da.line,
+        std::string(what) + ": DataArray has no or an unknown type attribute ('" + (type ? *type : "") + "')");
   }
   const std::string fmt = format ? *format : "ascii";
   ArrayValues out;
   // Reserve no more than the text can hold (>= 1 character per value in any encoding), so a
   // header claiming huge counts cannot make us allocate beyond the file's size.
   const std::size_t cap = std::min(expected, da.text.size() + 1);
-  if (as_int) out.i.reserve(cap);
-  else out.f.reserve(cap);
+  if (as_int)
+    out.i.reserve(cap);
+  else
+    out.f.reserve(cap);
   if (fmt == "ascii") {
     TokenReader tr(da.text, ctx.file, 0, da.text_line);
     std::string_view tok;
@@ -96,9 +98,10 @@ ArrayValues read_data_array(const XmlElement& da, std::size_t expected, bool as_
   }
   if (fmt == "appended") {
     throw_data_error("unsupported", ctx.file, da.line,
-                     std::string(what) + ": format=\"appended\" is not supported; re-save the .vtu with inline "
-                                         "ascii or binary data arrays (ParaView: Data Mode Ascii or Binary, no "
-                                         "appended data)");
+                     std::string(what) +
+                         ": format=\"appended\" is not supported; re-save the .vtu with inline "
+                         "ascii or binary data arrays (ParaView: Data Mode Ascii or Binary, no "
+                         "appended data)");
   }
   if (fmt != "binary") {
     throw_data_error("bad-format", ctx.file, da.line, std::string(what) + ": unknown DataArray format '" + fmt + "'");
@@ -137,7 +140,8 @@ ArrayValues read_data_array(const XmlElement& da, std::size_t expected, bool as_
     header = all.substr(0, h);
     payload = all.substr(h);
   }
-  if (header.size() < h) throw_data_error("truncated", ctx.file, da.line, std::string(what) + ": missing binary header");
+  if (header.size() < h)
+    throw_data_error("truncated", ctx.file, da.line, std::string(what) + ": missing binary header");
   const long long nbytes = scalar_as_int(header.data(), 0, ctx.header64 ? Scalar::U64 : Scalar::U32, ctx.big_endian);
   const std::size_t want = expected * scalar_size(s);
   if (nbytes < 0 || static_cast<std::size_t>(nbytes) != want || payload.size() < want) {
@@ -152,8 +156,9 @@ ArrayValues read_data_array(const XmlElement& da, std::size_t expected, bool as_
     } else {
       const double v = scalar_as_double(payload.data(), k, s, ctx.big_endian);
       if (finite_coords && !std::isfinite(v)) {
-        throw_data_error("nan-coordinate", ctx.file, da.line,
-                         std::string(what) + ": value " + std::to_string(k) + " is not finite; every coordinate must be finite");
+        throw_data_error(
+            "nan-coordinate", ctx.file, da.line,
+            std::string(what) + ": value " + std::to_string(k) + " is not finite; every coordinate must be finite");
       }
       out.f.push_back(v);
     }
@@ -192,8 +197,10 @@ TetMesh parse_vtu(std::string_view data, const std::string& file, MeshSourceInfo
   VtuCtx ctx{file};
   if (const std::string* bo = root.attr("byte_order")) ctx.big_endian = *bo == "BigEndian";
   if (const std::string* ht = root.attr("header_type")) {
-    if (*ht == "UInt64") ctx.header64 = true;
-    else if (*ht != "UInt32") throw_data_error("bad-format", file, root.line, "unknown header_type '" + *ht + "'");
+    if (*ht == "UInt64")
+      ctx.header64 = true;
+    else if (*ht != "UInt32")
+      throw_data_error("bad-format", file, root.line, "unknown header_type '" + *ht + "'");
   }
   const XmlElement* grid = root.child("UnstructuredGrid");
   if (!grid) throw_data_error("bad-format", file, root.line, "no <UnstructuredGrid> element");
@@ -240,7 +247,8 @@ TetMesh parse_vtu(std::string_view data, const std::string& file, MeshSourceInfo
   for (long long i = 0; i < npts; ++i)
     for (int k = 0; k < 3; ++k) m.nodes(static_cast<Eigen::Index>(i), k) = P.f[static_cast<std::size_t>(3 * i + k)];
   info.node_line.assign(static_cast<std::size_t>(npts), 0);
-  for (long long i = 0; i < npts; ++i) info.node_line[static_cast<std::size_t>(i)] = P.line[static_cast<std::size_t>(3 * i)];
+  for (long long i = 0; i < npts; ++i)
+    info.node_line[static_cast<std::size_t>(i)] = P.line[static_cast<std::size_t>(3 * i)];
   std::vector<std::array<index_t, 4>> tets;
   std::vector<std::array<index_t, 3>> tris;
   long long start = 0;
@@ -248,10 +256,12 @@ TetMesh parse_vtu(std::string_view data, const std::string& file, MeshSourceInfo
     const long long end = O.i[static_cast<std::size_t>(c)];
     const long long t = Ty.i[static_cast<std::size_t>(c)];
     // Line of the cell's first connectivity value (ASCII), else of its offset.
-    const long line = end > start && start < nconn ? C.line[static_cast<std::size_t>(start)] : O.line[static_cast<std::size_t>(c)];
+    const long line =
+        end > start && start < nconn ? C.line[static_cast<std::size_t>(start)] : O.line[static_cast<std::size_t>(c)];
     if (end < start || end > nconn) {
-      throw_data_error("bad-format", file, line,
-                       "offsets are not non-decreasing at cell " + std::to_string(c + 1) + "; the Cells arrays are corrupt");
+      throw_data_error(
+          "bad-format", file, line,
+          "offsets are not non-decreasing at cell " + std::to_string(c + 1) + "; the Cells arrays are corrupt");
     }
     const long long n = end - start;
     auto node = [&](long long k) -> index_t {
@@ -259,7 +269,8 @@ TetMesh parse_vtu(std::string_view data, const std::string& file, MeshSourceInfo
       if (v < 0 || v >= npts) {
         throw_data_error("index-range", file, C.line[static_cast<std::size_t>(start + k)],
                          "cell " + std::to_string(c + 1) + " refers to point " + std::to_string(v) +
-                             " but point ids run from 0 to " + std::to_string(npts - 1) + " (0-based); fix the connectivity");
+                             " but point ids run from 0 to " + std::to_string(npts - 1) +
+                             " (0-based); fix the connectivity");
       }
       return static_cast<index_t>(v);
     };
@@ -283,7 +294,8 @@ TetMesh parse_vtu(std::string_view data, const std::string& file, MeshSourceInfo
                        "cell " + std::to_string(c + 1) + " has VTK type " + std::to_string(t) +
                            " (a 3D cell other than the linear tet, type 10); cortexfold needs a pure linear-tet mesh");
     } else if (t < 1 || t > 80) {
-      throw_data_error("bad-format", file, line, "cell " + std::to_string(c + 1) + " has unknown VTK type " + std::to_string(t));
+      throw_data_error("bad-format", file, line,
+                       "cell " + std::to_string(c + 1) + " has unknown VTK type " + std::to_string(t));
     }
     start = end;
   }
@@ -305,8 +317,8 @@ void check_field(const MeshField& f, Eigen::Index rows, const char* where_) {
   if ((f.components != 1 && f.components != 3) ||
       f.data.size() != static_cast<std::size_t>(rows) * static_cast<std::size_t>(f.components)) {
     throw UsageError(std::string(where_) + " field '" + f.name + "' has " + std::to_string(f.data.size()) +
-                     " values with " + std::to_string(f.components) + " components; expected " +
-                     std::to_string(rows) + " rows of 1 or 3 components");
+                     " values with " + std::to_string(f.components) + " components; expected " + std::to_string(rows) +
+                     " rows of 1 or 3 components");
   }
 }
 
@@ -314,11 +326,20 @@ std::string xml_escape(const std::string& s) {
   std::string r;
   for (char c : s) {
     switch (c) {
-      case '&': r += "&amp;"; break;
-      case '<': r += "&lt;"; break;
-      case '>': r += "&gt;"; break;
-      case '"': r += "&quot;"; break;
-      default: r += c;
+      case '&':
+        r += "&amp;";
+        break;
+      case '<':
+        r += "&lt;";
+        break;
+      case '>':
+        r += "&gt;";
+        break;
+      case '"':
+        r += "&quot;";
+        break;
+      default:
+        r += c;
     }
   }
   return r;
@@ -336,8 +357,10 @@ void append_array(std::string& out, const char* type, const std::string& name, i
   if (enc == VtuEncoding::Ascii) {
     std::size_t col = 0;
     for (const T& x : v) {
-      if constexpr (std::is_floating_point_v<T>) io_detail::append_g17(out, x);
-      else out += std::to_string(static_cast<long long>(x));
+      if constexpr (std::is_floating_point_v<T>)
+        io_detail::append_g17(out, x);
+      else
+        out += std::to_string(static_cast<long long>(x));
       out += (++col % per_line == 0) ? '\n' : ' ';
     }
     if (!v.empty() && out.back() == ' ') out.back() = '\n';
@@ -367,7 +390,8 @@ void write_vtu(const TetMesh& mesh, const std::string& path, VtuEncoding enc, co
   {
     std::vector<double> xyz(nn * 3);
     for (std::size_t i = 0; i < nn; ++i)
-      for (int k = 0; k < 3; ++k) xyz[3 * i + static_cast<std::size_t>(k)] = mesh.nodes(static_cast<Eigen::Index>(i), k);
+      for (int k = 0; k < 3; ++k)
+        xyz[3 * i + static_cast<std::size_t>(k)] = mesh.nodes(static_cast<Eigen::Index>(i), k);
     append_array(out, "Float64", "Points", 3, xyz, enc, 3);
   }
   out += "      </Points>\n      <Cells>\n";
@@ -376,7 +400,8 @@ void write_vtu(const TetMesh& mesh, const std::string& path, VtuEncoding enc, co
     std::vector<std::int64_t> offs(nt);
     std::vector<std::uint8_t> types(nt, 10);
     for (std::size_t e = 0; e < nt; ++e) {
-      for (int k = 0; k < 4; ++k) conn[4 * e + static_cast<std::size_t>(k)] = mesh.tets(static_cast<Eigen::Index>(e), k);
+      for (int k = 0; k < 4; ++k)
+        conn[4 * e + static_cast<std::size_t>(k)] = mesh.tets(static_cast<Eigen::Index>(e), k);
       offs[e] = static_cast<std::int64_t>(4 * (e + 1));
     }
     append_array(out, "Int32", "connectivity", 1, conn, enc, 4);
@@ -386,7 +411,9 @@ void write_vtu(const TetMesh& mesh, const std::string& path, VtuEncoding enc, co
   out += "      </Cells>\n";
   if (!point_data.empty()) {
     out += "      <PointData>\n";
-    for (const auto& f : point_data) append_array(out, "Float64", f.name, f.components, f.data, enc, static_cast<std::size_t>(f.components == 3 ? 3 : 6));
+    for (const auto& f : point_data)
+      append_array(out, "Float64", f.name, f.components, f.data, enc,
+                   static_cast<std::size_t>(f.components == 3 ? 3 : 6));
     out += "      </PointData>\n";
   }
   const bool user_domain =
@@ -397,10 +424,13 @@ void write_vtu(const TetMesh& mesh, const std::string& path, VtuEncoding enc, co
     for (std::size_t e = 0; e < nt && e < mesh.tet_domain.size(); ++e) dom[e] = mesh.tet_domain[e];
     append_array(out, "Int32", "domain", 1, dom, enc, 16);
   }
-  for (const auto& f : cell_data) append_array(out, "Float64", f.name, f.components, f.data, enc, static_cast<std::size_t>(f.components == 3 ? 3 : 6));
+  for (const auto& f : cell_data)
+    append_array(out, "Float64", f.name, f.components, f.data, enc,
+                 static_cast<std::size_t>(f.components == 3 ? 3 : 6));
   out += "      </CellData>\n";
   out += "    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
-  write_file_atomically(path, [&](std::ostream& os) { os.write(out.data(), static_cast<std::streamsize>(out.size())); });
+  write_file_atomically(path,
+                        [&](std::ostream& os) { os.write(out.data(), static_cast<std::streamsize>(out.size())); });
 }
 
 }  // namespace cf

@@ -120,8 +120,9 @@ SurfaceMesh read_off(const std::string& path) {
     }
   }
   if (lr.next_line()) {
-    throw_data_error("trailing-garbage", path, lr.line(),
-                     "unexpected content after the last of the " + std::to_string(nf) + " faces; remove it or fix the counts");
+    throw_data_error(
+        "trailing-garbage", path, lr.line(),
+        "unexpected content after the last of the " + std::to_string(nf) + " faces; remove it or fix the counts");
   }
   return s;
 }
@@ -137,7 +138,8 @@ void write_off(const SurfaceMesh& s, const std::string& path) {
   for (index_t f = 0; f < s.num_faces(); ++f) {
     out += "3 " + std::to_string(s.F(f, 0)) + " " + std::to_string(s.F(f, 1)) + " " + std::to_string(s.F(f, 2)) + "\n";
   }
-  write_file_atomically(path, [&](std::ostream& os) { os.write(out.data(), static_cast<std::streamsize>(out.size())); });
+  write_file_atomically(path,
+                        [&](std::ostream& os) { os.write(out.data(), static_cast<std::streamsize>(out.size())); });
 }
 
 // ------------------------------------------------------------------------------- STL
@@ -193,8 +195,9 @@ SurfaceMesh read_stl(const std::string& path) {
             std::memcpy(&x, rec + 12 + 12 * c + 4 * k, 4);
             if (!std::isfinite(x)) {
               throw_data_error("nan-coordinate", path, 0,
-                               "triangle " + std::to_string(f) + " (0-based) of the binary STL has a non-finite "
-                               "coordinate; every coordinate must be finite");
+                               "triangle " + std::to_string(f) +
+                                   " (0-based) of the binary STL has a non-finite "
+                                   "coordinate; every coordinate must be finite");
             }
             p[static_cast<std::size_t>(k)] = x;
           }
@@ -205,14 +208,15 @@ SurfaceMesh read_stl(const std::string& path) {
     }
     if (!ascii_header) {
       throw_data_error(84 + 50ull * n > data.size() ? "truncated" : "trailing-garbage", path, 0,
-                       "binary STL header declares " + std::to_string(n) + " triangles = " +
-                           std::to_string(84 + 50ull * n) + " bytes, but the file has " + std::to_string(data.size()) +
-                           " bytes; the file is truncated or corrupt");
+                       "binary STL header declares " + std::to_string(n) +
+                           " triangles = " + std::to_string(84 + 50ull * n) + " bytes, but the file has " +
+                           std::to_string(data.size()) + " bytes; the file is truncated or corrupt");
     }
   }
   if (!ascii_header) {
-    throw_data_error("bad-format", path, 0,
-                     "neither an ASCII STL (starting with 'solid') nor a binary STL (at least 84 bytes); is this an STL file?");
+    throw_data_error(
+        "bad-format", path, 0,
+        "neither an ASCII STL (starting with 'solid') nor a binary STL (at least 84 bytes); is this an STL file?");
   }
   LineReader lr(data, path);
   lr.next_line();  // "solid [name]"
@@ -223,8 +227,9 @@ SurfaceMesh read_stl(const std::string& path) {
     const auto& t = lr.tokens();
     const std::string kw = io_detail::to_lower(t[0]);
     auto bad = [&](const char* expected) {
-      throw_data_error("bad-format", path, lr.line(),
-                       "expected '" + std::string(expected) + "', found '" + std::string(lr.raw_line().substr(0, 40)) + "'");
+      throw_data_error(
+          "bad-format", path, lr.line(),
+          "expected '" + std::string(expected) + "', found '" + std::string(lr.raw_line().substr(0, 40)) + "'");
     };
     if (ended) {
       throw_data_error("trailing-garbage", path, lr.line(), "content after 'endsolid'; remove it");
@@ -236,7 +241,8 @@ SurfaceMesh read_stl(const std::string& path) {
           break;
         }
         if (kw != "facet" || t.size() != 5 || t[1] != "normal") bad("facet normal nx ny nz");
-        for (int k = 0; k < 3; ++k) (void)io_detail::parse_double(t[static_cast<std::size_t>(k + 2)], path, lr.line(), "facet normal");
+        for (int k = 0; k < 3; ++k)
+          (void)io_detail::parse_double(t[static_cast<std::size_t>(k + 2)], path, lr.line(), "facet normal");
         state = kLoop;
         break;
       case kLoop:
@@ -254,7 +260,8 @@ SurfaceMesh read_stl(const std::string& path) {
         }
         std::array<double, 3> p{};
         for (int k = 0; k < 3; ++k)
-          p[static_cast<std::size_t>(k)] = parse_coordinate(t[static_cast<std::size_t>(k + 1)], path, lr.line(), "vertex coordinate");
+          p[static_cast<std::size_t>(k)] =
+              parse_coordinate(t[static_cast<std::size_t>(k + 1)], path, lr.line(), "vertex coordinate");
         corners.push_back(p);
         if (++nvert == 3) state = kEndLoop;
         break;
@@ -262,7 +269,8 @@ SurfaceMesh read_stl(const std::string& path) {
       case kEndLoop:
         if (kw != "endloop") {
           if (kw == "vertex") {
-            throw_data_error("count-mismatch", path, lr.line(), "facet has more than 3 vertices; STL facets need exactly 3");
+            throw_data_error("count-mismatch", path, lr.line(),
+                             "facet has more than 3 vertices; STL facets need exactly 3");
           }
           bad("endloop");
         }
@@ -304,7 +312,8 @@ void write_stl(const SurfaceMesh& s, const std::string& path) {
     }
     std::memcpy(rec, v, 48);  // attribute byte count (2 bytes) stays 0
   }
-  write_file_atomically(path, [&](std::ostream& os) { os.write(out.data(), static_cast<std::streamsize>(out.size())); });
+  write_file_atomically(path,
+                        [&](std::ostream& os) { os.write(out.data(), static_cast<std::streamsize>(out.size())); });
 }
 
 // ------------------------------------------------------------------------------- PLY
@@ -323,10 +332,10 @@ struct PlyElement {
 bool ply_type(std::string_view t, io_detail::Scalar& s) {
   using io_detail::Scalar;
   static const std::pair<const char*, Scalar> kNames[] = {
-      {"char", Scalar::I8},     {"uchar", Scalar::U8},    {"short", Scalar::I16},  {"ushort", Scalar::U16},
-      {"int", Scalar::I32},     {"uint", Scalar::U32},    {"float", Scalar::F32},  {"double", Scalar::F64},
-      {"int8", Scalar::I8},     {"uint8", Scalar::U8},    {"int16", Scalar::I16},  {"uint16", Scalar::U16},
-      {"int32", Scalar::I32},   {"uint32", Scalar::U32},  {"float32", Scalar::F32}, {"float64", Scalar::F64}};
+      {"char", Scalar::I8},   {"uchar", Scalar::U8},   {"short", Scalar::I16},   {"ushort", Scalar::U16},
+      {"int", Scalar::I32},   {"uint", Scalar::U32},   {"float", Scalar::F32},   {"double", Scalar::F64},
+      {"int8", Scalar::I8},   {"uint8", Scalar::U8},   {"int16", Scalar::I16},   {"uint16", Scalar::U16},
+      {"int32", Scalar::I32}, {"uint32", Scalar::U32}, {"float32", Scalar::F32}, {"float64", Scalar::F64}};
   for (const auto& [n, v] : kNames)
     if (t == n) {
       s = v;
@@ -343,7 +352,9 @@ class PlyBody {
   double real(io_detail::Scalar s, const char* what) {
     if (format_ == 0) {
       std::string_view tok;
-      if (!tr_.next(tok)) throw_data_error("truncated", file_, tr_.position_line(), std::string("file ends where ") + what + " was expected");
+      if (!tr_.next(tok))
+        throw_data_error("truncated", file_, tr_.position_line(),
+                         std::string("file ends where ") + what + " was expected");
       return io_detail::parse_double(tok, file_, tr_.line(), what);
     }
     const char* p = take(io_detail::scalar_size(s), what);
@@ -352,7 +363,9 @@ class PlyBody {
   long long integer(io_detail::Scalar s, const char* what) {
     if (format_ == 0) {
       std::string_view tok;
-      if (!tr_.next(tok)) throw_data_error("truncated", file_, tr_.position_line(), std::string("file ends where ") + what + " was expected");
+      if (!tr_.next(tok))
+        throw_data_error("truncated", file_, tr_.position_line(),
+                         std::string("file ends where ") + what + " was expected");
       return io_detail::parse_int(tok, file_, tr_.line(), what);
     }
     const char* p = take(io_detail::scalar_size(s), what);
@@ -408,10 +421,14 @@ SurfaceMesh read_ply_impl(const std::string& path, std::vector<SurfaceTexture>* 
     if (t[0] == "comment" || t[0] == "obj_info") continue;
     if (t[0] == "format") {
       if (t.size() != 3) throw_data_error("bad-format", path, lr.line(), "malformed 'format' line");
-      if (t[1] == "ascii") format = 0;
-      else if (t[1] == "binary_little_endian") format = 1;
-      else if (t[1] == "binary_big_endian") format = 2;
-      else throw_data_error("unsupported", path, lr.line(), "unknown PLY format '" + std::string(t[1]) + "'");
+      if (t[1] == "ascii")
+        format = 0;
+      else if (t[1] == "binary_little_endian")
+        format = 1;
+      else if (t[1] == "binary_big_endian")
+        format = 2;
+      else
+        throw_data_error("unsupported", path, lr.line(), "unknown PLY format '" + std::string(t[1]) + "'");
     } else if (t[0] == "element") {
       if (t.size() != 3) throw_data_error("bad-format", path, lr.line(), "malformed 'element' line");
       PlyElement e;
@@ -429,7 +446,8 @@ SurfaceMesh read_ply_impl(const std::string& path, std::vector<SurfaceTexture>* 
         }
         p.name = std::string(t[4]);
       } else if (t.size() == 3) {
-        if (!ply_type(t[1], p.type)) throw_data_error("bad-format", path, lr.line(), "unknown property type '" + std::string(t[1]) + "'");
+        if (!ply_type(t[1], p.type))
+          throw_data_error("bad-format", path, lr.line(), "unknown property type '" + std::string(t[1]) + "'");
         p.name = std::string(t[2]);
       } else {
         throw_data_error("bad-format", path, lr.line(), "malformed 'property' line");
@@ -449,7 +467,8 @@ SurfaceMesh read_ply_impl(const std::string& path, std::vector<SurfaceTexture>* 
   for (const PlyElement& e : elems) {
     // Each element needs at least 1 byte (binary: its fixed part) per instance.
     std::size_t min_bytes = 0;
-    for (const auto& p : e.props) min_bytes += p.is_list ? io_detail::scalar_size(p.count_type) : io_detail::scalar_size(p.type);
+    for (const auto& p : e.props)
+      min_bytes += p.is_list ? io_detail::scalar_size(p.count_type) : io_detail::scalar_size(p.type);
     io_detail::check_count(e.count, path, e.line, "element '" + e.name + "' count", body.remaining(),
                            format == 0 ? std::max<std::size_t>(1, 2 * e.props.size()) : min_bytes);
     if (e.name == "vertex") {
@@ -467,10 +486,12 @@ SurfaceMesh read_ply_impl(const std::string& path, std::vector<SurfaceTexture>* 
       s.V.resize(static_cast<Eigen::Index>(e.count), 3);
       std::vector<std::size_t> extra;
       for (std::size_t k = 0; k < e.props.size(); ++k)
-        if (!e.props[k].is_list && static_cast<int>(k) != ix && static_cast<int>(k) != iy && static_cast<int>(k) != iz) extra.push_back(k);
+        if (!e.props[k].is_list && static_cast<int>(k) != ix && static_cast<int>(k) != iy && static_cast<int>(k) != iz)
+          extra.push_back(k);
       if (textures) {
         textures->clear();
-        for (std::size_t k : extra) textures->push_back({e.props[k].name, std::vector<double>(static_cast<std::size_t>(e.count))});
+        for (std::size_t k : extra)
+          textures->push_back({e.props[k].name, std::vector<double>(static_cast<std::size_t>(e.count))});
       }
       for (long long i = 0; i < e.count; ++i) {
         std::size_t ei = 0;
@@ -486,8 +507,9 @@ SurfaceMesh read_ply_impl(const std::string& path, std::vector<SurfaceTexture>* 
           if (ki == ix || ki == iy || ki == iz) {
             if (!std::isfinite(v)) {
               throw_data_error("nan-coordinate", path, body.line(),
-                               "vertex " + std::to_string(i) + " (0-based) has a non-finite coordinate; every "
-                               "coordinate must be finite");
+                               "vertex " + std::to_string(i) +
+                                   " (0-based) has a non-finite coordinate; every "
+                                   "coordinate must be finite");
             }
             s.V(static_cast<Eigen::Index>(i), ki == ix ? 0 : ki == iy ? 1 : 2) = v;
           } else {
@@ -501,7 +523,8 @@ SurfaceMesh read_ply_impl(const std::string& path, std::vector<SurfaceTexture>* 
       have_f = true;
       int il = -1;
       for (std::size_t k = 0; k < e.props.size(); ++k)
-        if (e.props[k].is_list && (e.props[k].name == "vertex_indices" || e.props[k].name == "vertex_index")) il = static_cast<int>(k);
+        if (e.props[k].is_list && (e.props[k].name == "vertex_indices" || e.props[k].name == "vertex_index"))
+          il = static_cast<int>(k);
       if (il < 0) throw_data_error("bad-format", path, e.line, "element 'face' lacks a list property vertex_indices");
       s.F.resize(static_cast<Eigen::Index>(e.count), 3);
       const long long nv = s.V.rows();
@@ -541,9 +564,11 @@ SurfaceMesh read_ply_impl(const std::string& path, std::vector<SurfaceTexture>* 
         }
     }
   }
-  if (!have_v || !have_f) throw_data_error("bad-format", path, 0, "the header declares no 'vertex' and 'face' elements");
+  if (!have_v || !have_f)
+    throw_data_error("bad-format", path, 0, "the header declares no 'vertex' and 'face' elements");
   if (!body.at_end()) {
-    throw_data_error("trailing-garbage", path, body.end_line(), "data after the last declared element; remove it or fix the counts");
+    throw_data_error("trailing-garbage", path, body.end_line(),
+                     "data after the last declared element; remove it or fix the counts");
   }
   return s;
 }
@@ -557,7 +582,8 @@ void write_ply(const SurfaceMesh& s, const std::string& path, const std::vector<
     }
     if (t.name.empty() || t.name.find_first_of(" \t\r\n") != std::string::npos || t.name == "x" || t.name == "y" ||
         t.name == "z") {
-      throw UsageError(path + ": texture name '" + t.name + "' is not a valid PLY property name (non-empty, no spaces, not x/y/z)");
+      throw UsageError(path + ": texture name '" + t.name +
+                       "' is not a valid PLY property name (non-empty, no spaces, not x/y/z)");
     }
   }
   std::string out = "ply\nformat binary_little_endian 1.0\ncomment written by cortexfold\nelement vertex " +
@@ -584,7 +610,8 @@ void write_ply(const SurfaceMesh& s, const std::string& path, const std::vector<
       std::memcpy(p, &v, 4);
     }
   }
-  write_file_atomically(path, [&](std::ostream& os) { os.write(out.data(), static_cast<std::streamsize>(out.size())); });
+  write_file_atomically(path,
+                        [&](std::ostream& os) { os.write(out.data(), static_cast<std::streamsize>(out.size())); });
 }
 
 }  // namespace
@@ -596,16 +623,21 @@ SurfaceMesh read_ply(const std::string& path, std::vector<SurfaceTexture>* verte
 SurfaceMesh read_surface(const std::string& path, SurfaceFormat fmt) {
   if (fmt == SurfaceFormat::Auto) fmt = detect_surface_format(path);
   switch (fmt) {
-    case SurfaceFormat::Off: return read_off(path);
-    case SurfaceFormat::Stl: return read_stl(path);
-    case SurfaceFormat::Ply: return read_ply_impl(path, nullptr);
-    case SurfaceFormat::Gifti: return read_gifti_surface(path);
+    case SurfaceFormat::Off:
+      return read_off(path);
+    case SurfaceFormat::Stl:
+      return read_stl(path);
+    case SurfaceFormat::Ply:
+      return read_ply_impl(path, nullptr);
+    case SurfaceFormat::Gifti:
+      return read_gifti_surface(path);
     case SurfaceFormat::VolumeMesh: {
       SurfaceMesh s = extract_surface(load_tet_mesh(path)).surface;
       s.source = path;
       return s;
     }
-    case SurfaceFormat::Auto: break;
+    case SurfaceFormat::Auto:
+      break;
   }
   throw_data_error("unsupported", path, 0, "no reader for this surface format");
 }
@@ -616,13 +648,18 @@ void write_surface(const SurfaceMesh& s, const std::string& path, const std::vec
     return;
   }
   if (!textures.empty()) {
-    throw UsageError(path + ": per-vertex textures can be stored only in .ply; for GIFTI use write_gifti_textures "
-                            "(.shape.gii)");
+    throw UsageError(path +
+                     ": per-vertex textures can be stored only in .ply; for GIFTI use write_gifti_textures "
+                     "(.shape.gii)");
   }
-  if (ends_with_ci(path, ".off")) write_off(s, path);
-  else if (ends_with_ci(path, ".stl")) write_stl(s, path);
-  else if (ends_with_ci(path, ".gii")) write_gifti_surface(s, path, GiftiPrecision::Float32);
-  else throw UsageError(path + ": unknown surface output extension; use .off, .stl, .ply or .surf.gii");
+  if (ends_with_ci(path, ".off"))
+    write_off(s, path);
+  else if (ends_with_ci(path, ".stl"))
+    write_stl(s, path);
+  else if (ends_with_ci(path, ".gii"))
+    write_gifti_surface(s, path, GiftiPrecision::Float32);
+  else
+    throw UsageError(path + ": unknown surface output extension; use .off, .stl, .ply or .surf.gii");
 }
 
 }  // namespace cf

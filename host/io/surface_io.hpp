@@ -26,8 +26,7 @@ struct SurfaceTexture {
 
 /// Writes by extension (.off, .stl (binary), .ply (binary little-endian), .gii/.surf.gii).
 /// Atomic. Textures go into PLY vertex properties; for GIFTI, use write_gifti_textures.
-void write_surface(const SurfaceMesh& s, const std::string& path,
-                   const std::vector<SurfaceTexture>& textures = {});
+void write_surface(const SurfaceMesh& s, const std::string& path, const std::vector<SurfaceTexture>& textures = {});
 
 /// GIFTI functional/shape file (.func.gii/.shape.gii) with one NIFTI_INTENT_SHAPE array per
 /// texture, readable by nibabel and Connectome Workbench.

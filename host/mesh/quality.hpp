@@ -38,18 +38,18 @@ struct MeshQuality {
   real_t min_dihedral_deg = 0, mean_dihedral_deg = 0;
   real_t min_radius_ratio = 0, mean_radius_ratio = 0;
   real_t min_altitude = 0, mean_edge = 0;
-  index_t worst_tet = -1;                  ///< tet with the smallest radius ratio (0-based)
-  index_t min_altitude_tet = -1;           ///< tet with the smallest altitude (0-based)
+  index_t worst_tet = -1;                        ///< tet with the smallest radius ratio (0-based)
+  index_t min_altitude_tet = -1;                 ///< tet with the smallest altitude (0-based)
   std::array<size64_t, 10> radius_ratio_hist{};  ///< counts in [0,0.1), ..., [0.9,1.0]
   std::array<size64_t, 9> dihedral_hist{};       ///< min-dihedral counts in [0,10), ..., [80,90] deg
   // --- added by the generation engineer: the rest of min/mean/max per measure.
   index_t num_tets = 0;
-  index_t num_inverted = 0;               ///< tets with signed volume <= 0
-  real_t max_min_dihedral_deg = 0;        ///< largest per-tet min dihedral (<= 70.5288)
+  index_t num_inverted = 0;         ///< tets with signed volume <= 0
+  real_t max_min_dihedral_deg = 0;  ///< largest per-tet min dihedral (<= 70.5288)
   real_t max_radius_ratio = 0;
   real_t mean_altitude = 0, max_altitude = 0;
-  real_t min_edge = 0, max_edge = 0;      ///< smallest / largest per-tet mean edge length
-  index_t min_dihedral_tet = -1;          ///< tet with the smallest min dihedral (0-based)
+  real_t min_edge = 0, max_edge = 0;  ///< smallest / largest per-tet mean edge length
+  index_t min_dihedral_tet = -1;      ///< tet with the smallest min dihedral (0-based)
 };
 
 /// Quality of every tet (#T entries, tet order), computed in parallel (OpenMP).

@@ -77,9 +77,7 @@ std::vector<index_t> rcm_node_order(const TetMesh& m) {
   std::vector<index_t> cm;  // Cuthill-McKee order (old ids)
   cm.reserve(static_cast<size_t>(nn));
   int stamp = 0;
-  auto degree = [&](index_t v) {
-    return g.start[static_cast<size_t>(v) + 1] - g.start[static_cast<size_t>(v)];
-  };
+  auto degree = [&](index_t v) { return g.start[static_cast<size_t>(v) + 1] - g.start[static_cast<size_t>(v)]; };
   for (index_t seed = 0; seed < nn; ++seed) {
     if (mark[static_cast<size_t>(seed)] == 1) continue;
     // Pseudo-peripheral start node (George & Liu 1979): BFS, move to the min-degree node of

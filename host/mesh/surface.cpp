@@ -14,8 +14,8 @@ namespace {
 
 // A face as its sorted node triple plus the oriented triple and owning tet.
 struct FaceRec {
-  std::array<index_t, 3> key;     // sorted
-  std::array<index_t, 3> tri;     // oriented outward from its tet
+  std::array<index_t, 3> key;  // sorted
+  std::array<index_t, 3> tri;  // oriented outward from its tet
   index_t tet;
 };
 
@@ -37,14 +37,12 @@ TetSurface extract_surface(const TetMesh& mesh) {
   std::vector<FaceRec> faces(static_cast<size_t>(nt) * 4);
   for (index_t e = 0; e < nt; ++e) {
     for (int f = 0; f < 4; ++f) {
-      index_t a = mesh.tets(e, kTetFaces[f][0]), b = mesh.tets(e, kTetFaces[f][1]),
-              c = mesh.tets(e, kTetFaces[f][2]);
+      index_t a = mesh.tets(e, kTetFaces[f][0]), b = mesh.tets(e, kTetFaces[f][1]), c = mesh.tets(e, kTetFaces[f][2]);
       faces[static_cast<size_t>(e) * 4 + f] = FaceRec{sorted3(a, b, c), {a, b, c}, e};
     }
   }
-  std::sort(faces.begin(), faces.end(), [](const FaceRec& x, const FaceRec& y) {
-    return x.key != y.key ? x.key < y.key : x.tet < y.tet;
-  });
+  std::sort(faces.begin(), faces.end(),
+            [](const FaceRec& x, const FaceRec& y) { return x.key != y.key ? x.key < y.key : x.tet < y.tet; });
 
   TetSurface out;
   std::vector<std::array<index_t, 3>> tris;  // volume-node indices
@@ -124,8 +122,9 @@ TetSurface extract_surface(const TetMesh& mesh) {
       }
       for (size_t f = 0; f < derived.size() && detail.empty(); ++f) {
         if (!std::binary_search(listed_sorted.begin(), listed_sorted.end(), derived[f])) {
-          detail = "boundary face (nodes " + std::to_string(derived[f][0] + 1) + ", " + std::to_string(derived[f][1] + 1) +
-                   ", " + std::to_string(derived[f][2] + 1) + ") is missing from the file's triangle list";
+          detail = "boundary face (nodes " + std::to_string(derived[f][0] + 1) + ", " +
+                   std::to_string(derived[f][1] + 1) + ", " + std::to_string(derived[f][2] + 1) +
+                   ") is missing from the file's triangle list";
         }
       }
       throw_data_error("surface-mismatch", mesh.source, 0,

@@ -85,8 +85,7 @@ ValidateReport validate_tet_mesh(TetMesh& mesh, const ValidateOptions& opt, cons
     for (int k = 0; k < 3; ++k) {
       if (!std::isfinite(mesh.nodes(i, k))) {
         nm.node_error("nan-coordinate", i,
-                      "has a non-finite coordinate (" + fmt_g(mesh.nodes(i, k)) +
-                          "); every coordinate must be finite");
+                      "has a non-finite coordinate (" + fmt_g(mesh.nodes(i, k)) + "); every coordinate must be finite");
       }
     }
   }
@@ -127,14 +126,13 @@ ValidateReport validate_tet_mesh(TetMesh& mesh, const ValidateOptions& opt, cons
       nm.tet_error("degenerate-tet", t,
                    "has volume " + fmt_g(v) + " = " + fmt_g(mean_abs > 0 ? std::abs(v) / mean_abs : 0.0) +
                        " x the mean |volume| " + fmt_g(mean_abs) + ", at or below rel_min_volume " +
-                       fmt_g(opt.rel_min_volume) +
-                       " (flat or collapsed element); re-mesh or remove it");
+                       fmt_g(opt.rel_min_volume) + " (flat or collapsed element); re-mesh or remove it");
     }
     if (v < 0) {
       if (!opt.fix_orientation) {
-        nm.tet_error("inverted-tet", t,
-                     "has negative signed volume " + fmt_g(v) +
-                         "; swap two of its node ids or enable orientation fixing");
+        nm.tet_error(
+            "inverted-tet", t,
+            "has negative signed volume " + fmt_g(v) + "; swap two of its node ids or enable orientation fixing");
       }
       std::swap(mesh.tets(t, 2), mesh.tets(t, 3));
       ++rep.reoriented;

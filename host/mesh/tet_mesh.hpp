@@ -40,8 +40,8 @@ struct TetMesh {
 
 /// Signed volume det[b-a, c-a, d-a]/6 of one tet (positive when d lies on the side of
 /// triangle (a,b,c) that its right-hand normal (b-a)x(c-a) points to).
-real_t signed_tet_volume(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                         const Eigen::Vector3d& c, const Eigen::Vector3d& d);
+real_t signed_tet_volume(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                         const Eigen::Vector3d& d);
 
 /// Options of validate_tet_mesh.
 struct ValidateOptions {

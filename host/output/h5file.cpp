@@ -178,13 +178,20 @@ std::vector<hsize_t> chunk_dims(const std::vector<hsize_t>& dims, std::size_t el
 
 const char* class_name(H5T_class_t c) {
   switch (c) {
-    case H5T_INTEGER: return "integer";
-    case H5T_FLOAT: return "float";
-    case H5T_STRING: return "string";
-    case H5T_COMPOUND: return "compound";
-    case H5T_ENUM: return "enum";
-    case H5T_ARRAY: return "array";
-    default: return "other";
+    case H5T_INTEGER:
+      return "integer";
+    case H5T_FLOAT:
+      return "float";
+    case H5T_STRING:
+      return "string";
+    case H5T_COMPOUND:
+      return "compound";
+    case H5T_ENUM:
+      return "enum";
+    case H5T_ARRAY:
+      return "array";
+    default:
+      return "other";
   }
 }
 
@@ -260,8 +267,9 @@ Hid open_object(const File& f, const std::string& p) {
   require_absolute(p);
   if (!f.exists(p)) {
     FileAccess::data_fail(f, "h5-missing",
-                          "object " + p + " is missing (was the file written by another cortexfold "
-                          "version or by a run that did not reach that stage?)");
+                          "object " + p +
+                              " is missing (was the file written by another cortexfold "
+                              "version or by a run that did not reach that stage?)");
   }
   Hid o(H5Oopen(f.id(), p.c_str(), H5P_DEFAULT), H5Oclose);
   if (!o.valid()) FileAccess::data_fail(f, "h5-corrupt", "cannot open " + p + " (" + hdf5_error_detail() + ")");
@@ -272,8 +280,9 @@ Hid open_dataset(const File& f, const std::string& p) {
   require_absolute(p);
   if (!f.exists(p)) {
     FileAccess::data_fail(f, "h5-missing",
-                          "dataset " + p + " is missing (was the file written by another cortexfold "
-                          "version or by a run that did not reach that stage?)");
+                          "dataset " + p +
+                              " is missing (was the file written by another cortexfold "
+                              "version or by a run that did not reach that stage?)");
   }
   Hid d(H5Dopen2(f.id(), p.c_str(), H5P_DEFAULT), H5Dclose);
   if (!d.valid()) FileAccess::data_fail(f, "h5-type", p + " is not a dataset");
@@ -287,8 +296,8 @@ std::vector<T> read_numeric(const File& f, const std::string& p, std::vector<hsi
   if (!converts_losslessly(type.get(), NumTraits<T>::mem())) {
     Hid want(H5Tcopy(NumTraits<T>::file()), H5Tclose);
     FileAccess::data_fail(f, "h5-type",
-                          "dataset " + p + " holds " + type_desc(type.get()) + ", expected " +
-                              type_desc(want.get()) + " (or a narrower type of the same kind)");
+                          "dataset " + p + " holds " + type_desc(type.get()) + ", expected " + type_desc(want.get()) +
+                              " (or a narrower type of the same kind)");
   }
   Hid space(H5Dget_space(d.get()), H5Sclose);
   std::vector<hsize_t> dims = space_dims(space.get());
@@ -358,15 +367,17 @@ File File::open_read(const fs::path& path) {
   f.final_ = path;
   std::error_code ec;
   if (!fs::exists(path, ec)) {
-    throw IoError(path.string() + ": no such file (check the path; results are written by "
+    throw IoError(path.string() +
+                  ": no such file (check the path; results are written by "
                   "`cortexfold simulate` / `analyze` / `study`)");
   }
   if (fs::is_directory(path, ec)) throw IoError(path.string() + ": is a folder, expected an HDF5 file");
   htri_t is = H5Fis_hdf5(path.c_str());
   if (is < 0) throw IoError(path.string() + ": cannot read (" + hdf5_error_detail() + ")");
   if (is == 0) {
-    throw DataError("not-hdf5", path.string() + ": not an HDF5 file (or its superblock is damaged); "
-                                                "expected a cortexfold .h5 result");
+    throw DataError("not-hdf5", path.string() +
+                                    ": not an HDF5 file (or its superblock is damaged); "
+                                    "expected a cortexfold .h5 result");
   }
   f.fid_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f.fid_ < 0) {
@@ -507,12 +518,12 @@ namespace {
 
 // Creates (or reuses, when shape and type match; else replaces) dataset `p` and writes `buf`.
 // Reports every failure, including the close, through FileAccess::io_fail.
-void write_dataset(File& f, const fs::path& tmp, const std::string& p, hid_t file_type, hid_t mem_type,
-                   const void* buf, std::size_t n_elems, const std::vector<hsize_t>& dims) {
+void write_dataset(File& f, const fs::path& tmp, const std::string& p, hid_t file_type, hid_t mem_type, const void* buf,
+                   std::size_t n_elems, const std::vector<hsize_t>& dims) {
   require_absolute(p);
   if (n_elems != element_count(dims)) {
-    throw std::invalid_argument("cf::h5: dataset " + p + ": " + std::to_string(n_elems) +
-                                " values given for shape " + dims_str(dims));
+    throw std::invalid_argument("cf::h5: dataset " + p + ": " + std::to_string(n_elems) + " values given for shape " +
+                                dims_str(dims));
   }
   Hid d;
   if (f.exists(p)) {
@@ -546,8 +557,7 @@ void write_dataset(File& f, const fs::path& tmp, const std::string& p, hid_t fil
       if (H5Pset_deflate(dcpl.get(), kDeflateLevel) < 0) FileAccess::io_fail(f, tmp, "enabling deflate for " + p);
     }
     Hid lcpl = make_lcpl();
-    d = Hid(H5Dcreate2(f.id(), p.c_str(), file_type, space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT),
-            H5Dclose);
+    d = Hid(H5Dcreate2(f.id(), p.c_str(), file_type, space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT), H5Dclose);
     if (!d.valid()) FileAccess::io_fail(f, tmp, "creating dataset " + p + " " + dims_str(dims));
   }
   if (n_elems > 0 && H5Dwrite(d.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0) {
@@ -612,8 +622,8 @@ std::vector<hsize_t> File::dims(const std::string& path) const {
 
 namespace {
 
-void write_attr(File& f, const fs::path& tmp, const std::string& obj_path, const std::string& name,
-                hid_t file_type, hid_t mem_type, const void* buf) {
+void write_attr(File& f, const fs::path& tmp, const std::string& obj_path, const std::string& name, hid_t file_type,
+                hid_t mem_type, const void* buf) {
   Hid o = open_object(f, obj_path);
   if (H5Aexists(o.get(), name.c_str()) > 0 && H5Adelete(o.get(), name.c_str()) < 0) {
     FileAccess::io_fail(f, tmp, "replacing attribute " + name + " of " + obj_path);
@@ -623,7 +633,8 @@ void write_attr(File& f, const fs::path& tmp, const std::string& obj_path, const
   H5Pset_char_encoding(acpl.get(), H5T_CSET_UTF8);
   Hid a(H5Acreate2(o.get(), name.c_str(), file_type, space.get(), acpl.get(), H5P_DEFAULT), H5Aclose);
   if (!a.valid()) FileAccess::io_fail(f, tmp, "creating attribute " + name + " of " + obj_path);
-  if (H5Awrite(a.get(), mem_type, buf) < 0) FileAccess::io_fail(f, tmp, "writing attribute " + name + " of " + obj_path);
+  if (H5Awrite(a.get(), mem_type, buf) < 0)
+    FileAccess::io_fail(f, tmp, "writing attribute " + name + " of " + obj_path);
   if (a.close() < 0) FileAccess::io_fail(f, tmp, "writing attribute " + name + " of " + obj_path + " (at close)");
 }
 
@@ -645,8 +656,9 @@ T read_numeric_attr(const File& f, const std::string& obj_path, const std::strin
   Hid space(H5Aget_space(a.get()), H5Sclose);
   std::string what = "attribute '" + name + "' of " + obj_path;
   if (!converts_losslessly(type.get(), NumTraits<T>::mem())) {
-    FileAccess::data_fail(f, "h5-type", what + " holds " + type_desc(type.get()) + ", expected " +
-                                            (std::is_same_v<T, double> ? "a float" : "an integer"));
+    FileAccess::data_fail(f, "h5-type",
+                          what + " holds " + type_desc(type.get()) + ", expected " +
+                              (std::is_same_v<T, double> ? "a float" : "an integer"));
   }
   if (H5Sget_simple_extent_npoints(space.get()) != 1) FileAccess::data_fail(f, "h5-type", what + " is not a scalar");
   T v{};

@@ -24,8 +24,8 @@
 
 #include <cstdint>
 #include <filesystem>
-#include <string>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "host/core/atomic_file.hpp"

@@ -9,8 +9,8 @@
 #include <cstdio>
 #include <ctime>
 #include <sstream>
-#include <type_traits>
 #include <stdexcept>
+#include <type_traits>
 
 #include "cortexfold/version.hpp"
 #include "host/core/atomic_file.hpp"
@@ -29,8 +29,8 @@ std::vector<std::int32_t> flat_i(const Mat& m) {
 }
 
 [[noreturn]] void bad(const File& f, const std::string& what) {
-  throw DataError("h5-schema", f.path().string() + ": " + what +
-                                   " (not a cortexfold result file, or written by another version)");
+  throw DataError("h5-schema",
+                  f.path().string() + ": " + what + " (not a cortexfold result file, or written by another version)");
 }
 
 // Reads an n x `cols` dataset; checks the column count (and the row count when rows >= 0).
@@ -49,8 +49,8 @@ std::vector<T> read_table(const File& f, const std::string& p, std::size_t cols,
   if (!ok) {
     std::string got;
     for (std::size_t i = 0; i < d.size(); ++i) got += (i ? " x " : "") + std::to_string(d[i]);
-    std::string want = (rows >= 0 ? std::to_string(rows) : std::string("n")) +
-                       (cols ? " x " + std::to_string(cols) : std::string());
+    std::string want =
+        (rows >= 0 ? std::to_string(rows) : std::string("n")) + (cols ? " x " + std::to_string(cols) : std::string());
     bad(f, "dataset " + p + " has shape [" + got + "], expected [" + want + "]");
   }
   if (rows_out) *rows_out = d.empty() ? 0 : static_cast<std::size_t>(d[0]);
@@ -60,8 +60,8 @@ std::vector<T> read_table(const File& f, const std::string& p, std::size_t cols,
 void check_index_range(const File& f, const std::string& p, const std::vector<std::int32_t>& v, std::int64_t n) {
   for (std::size_t i = 0; i < v.size(); ++i) {
     if (v[i] < 0 || v[i] >= n) {
-      bad(f, "dataset " + p + " entry " + std::to_string(i) + " = " + std::to_string(v[i]) +
-                 " is outside [0, " + std::to_string(n) + ")");
+      bad(f, "dataset " + p + " entry " + std::to_string(i) + " = " + std::to_string(v[i]) + " is outside [0, " +
+                 std::to_string(n) + ")");
     }
   }
 }
@@ -112,9 +112,14 @@ void write_mesh_group(File& f, const TetMesh& mesh, const Normalization& norm, c
   auto fail = [&](const std::string& m) {
     throw std::invalid_argument("write_mesh_group(" + f.path().string() + "): " + m);
   };
-  if (mesh.node_input_id.size() != N) fail("node_input_id has " + std::to_string(mesh.node_input_id.size()) + " entries for " + std::to_string(N) + " nodes");
-  if (mesh.tet_input_id.size() != T) fail("tet_input_id has " + std::to_string(mesh.tet_input_id.size()) + " entries for " + std::to_string(T) + " tets");
-  if (mesh.tet_domain.size() != T) fail("tet_domain has " + std::to_string(mesh.tet_domain.size()) + " entries for " + std::to_string(T) + " tets");
+  if (mesh.node_input_id.size() != N)
+    fail("node_input_id has " + std::to_string(mesh.node_input_id.size()) + " entries for " + std::to_string(N) +
+         " nodes");
+  if (mesh.tet_input_id.size() != T)
+    fail("tet_input_id has " + std::to_string(mesh.tet_input_id.size()) + " entries for " + std::to_string(T) +
+         " tets");
+  if (mesh.tet_domain.size() != T)
+    fail("tet_domain has " + std::to_string(mesh.tet_domain.size()) + " entries for " + std::to_string(T) + " tets");
   for (Eigen::Index i = 0; i < mesh.tets.size(); ++i) {
     if (mesh.tets.data()[i] < 0 || static_cast<std::size_t>(mesh.tets.data()[i]) >= N) fail("tet index out of range");
   }
@@ -135,7 +140,8 @@ void write_mesh_group(File& f, const TetMesh& mesh, const Normalization& norm, c
   std::vector<std::int32_t> nodes(V), tri_local = flat_i(s.F), tri_vol(tri_local.size());
   for (std::size_t i = 0; i < V; ++i) {
     nodes[i] = surface->surf_to_node[i].v;
-    if (nodes[i] < 0 || static_cast<std::size_t>(nodes[i]) >= N) fail("surf_to_node[" + std::to_string(i) + "] out of range");
+    if (nodes[i] < 0 || static_cast<std::size_t>(nodes[i]) >= N)
+      fail("surf_to_node[" + std::to_string(i) + "] out of range");
   }
   for (std::size_t k = 0; k < tri_local.size(); ++k) {
     if (tri_local[k] < 0 || static_cast<std::size_t>(tri_local[k]) >= V) fail("surface triangle index out of range");
@@ -145,7 +151,8 @@ void write_mesh_group(File& f, const TetMesh& mesh, const Normalization& norm, c
   f.write("/mesh/surface/triangles", tri_vol, {F, 3});
   f.write("/mesh/surface/triangles_local", tri_local, {F, 3});
   if (!surface->face_tet.empty()) {
-    if (surface->face_tet.size() != F) fail("face_tet has " + std::to_string(surface->face_tet.size()) + " entries for " + std::to_string(F) + " faces");
+    if (surface->face_tet.size() != F)
+      fail("face_tet has " + std::to_string(surface->face_tet.size()) + " entries for " + std::to_string(F) + " faces");
     std::vector<std::int32_t> ft(F);
     for (std::size_t i = 0; i < F; ++i) ft[i] = surface->face_tet[i].v;
     f.write("/mesh/surface/face_tet", ft, {F});
@@ -171,7 +178,8 @@ StoredMesh read_mesh_group(const File& f) {
   auto c = read_table<double>(f, "/mesh/normalization/center", 0, 3, nullptr);
   out.norm.center = Eigen::Vector3d(c[0], c[1], c[2]);
   out.norm.scale = f.attr_double("/mesh/normalization", "scale");
-  if (!(out.norm.scale > 0)) bad(f, "/mesh/normalization scale = " + std::to_string(out.norm.scale) + " is not positive");
+  if (!(out.norm.scale > 0))
+    bad(f, "/mesh/normalization scale = " + std::to_string(out.norm.scale) + " is not positive");
   return out;
 }
 
@@ -221,15 +229,15 @@ void write_snapshot(File& f, const SnapshotRecord& s) {
     return d.empty() ? -1 : static_cast<long long>(d[0]);
   };
   if (f.exists("/mesh/surface/nodes") && rows_of("/mesh/surface/nodes") != static_cast<long long>(V)) {
-    throw std::invalid_argument("write_snapshot(" + f.path().string() + ", step " + std::to_string(s.step) + "): " +
-                                std::to_string(V) + " surface positions for " +
+    throw std::invalid_argument("write_snapshot(" + f.path().string() + ", step " + std::to_string(s.step) +
+                                "): " + std::to_string(V) + " surface positions for " +
                                 std::to_string(rows_of("/mesh/surface/nodes")) + " surface vertices");
   }
   const auto N = static_cast<std::size_t>(s.node_positions.rows());
   if (N > 0 && f.exists("/mesh/nodes") && rows_of("/mesh/nodes") != static_cast<long long>(N)) {
-    throw std::invalid_argument("write_snapshot(" + f.path().string() + ", step " + std::to_string(s.step) + "): " +
-                                std::to_string(N) + " node positions for " + std::to_string(rows_of("/mesh/nodes")) +
-                                " mesh nodes");
+    throw std::invalid_argument("write_snapshot(" + f.path().string() + ", step " + std::to_string(s.step) +
+                                "): " + std::to_string(N) + " node positions for " +
+                                std::to_string(rows_of("/mesh/nodes")) + " mesh nodes");
   }
   f.create_group(g);
   f.write(g + "/surface_positions", flat(s.surface_positions), {V, 3});
@@ -251,7 +259,8 @@ std::vector<std::int64_t> list_snapshots(const File& f) {
   std::vector<std::int64_t> steps;
   if (!f.exists("/snapshots")) return steps;
   for (const std::string& name : f.list("/snapshots")) {
-    bool digits = !name.empty() && std::all_of(name.begin(), name.end(), [](unsigned char ch) { return std::isdigit(ch); });
+    bool digits =
+        !name.empty() && std::all_of(name.begin(), name.end(), [](unsigned char ch) { return std::isdigit(ch); });
     if (!digits) continue;  // foreign groups are ignored; names are ours: zero-padded steps
     steps.push_back(std::stoll(name));
   }
@@ -302,11 +311,20 @@ std::string xml_escape(const std::string& s) {
   std::string o;
   for (char c : s) {
     switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
+      case '&':
+        o += "&amp;";
+        break;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += c;
     }
   }
   return o;
@@ -331,7 +349,9 @@ std::string data_item(const std::string& h5ref, const std::string& ds, const std
 std::vector<hsize_t> shape_of(const File& f, const std::string& p, hsize_t cols) {
   std::vector<hsize_t> d = f.dims(p);
   bool ok = cols == 0 ? d.size() == 1 : (d.size() == 2 && d[1] == cols);
-  if (!ok) bad(f, "dataset " + p + " has rank " + std::to_string(d.size()) + ", expected " + (cols ? "[n x " + std::to_string(cols) + "]" : std::string("[n]")));
+  if (!ok)
+    bad(f, "dataset " + p + " has rank " + std::to_string(d.size()) + ", expected " +
+               (cols ? "[n x " + std::to_string(cols) + "]" : std::string("[n]")));
   return d;
 }
 
@@ -389,17 +409,14 @@ void write_xdmf(const fs::path& h5_path, const fs::path& xdmf_path) {
       const auto pos_d = shape_of(f, g + "/surface_positions", 3);
       x << "      <Grid Name=\"step_" << step << "\" GridType=\"Collection\" CollectionType=\"Spatial\">\n"
         << "        <Time Value=\"" << fmt_time(f.attr_double(g, "t")) << "\"/>\n"
-        << volume_grid("        ")
-        << "        <Grid Name=\"surface\" GridType=\"Uniform\">\n"
+        << volume_grid("        ") << "        <Grid Name=\"surface\" GridType=\"Uniform\">\n"
         << "          <Topology TopologyType=\"Triangle\" NumberOfElements=\"" << tri_d[0] << "\">\n"
         << data_item(h5ref, "/mesh/surface/triangles_local", tri_d, "Int", 4, "            ")
         << "          </Topology>\n"
         << "          <Geometry GeometryType=\"XYZ\">\n"
-        << data_item(h5ref, g + "/surface_positions", pos_d, "Float", 8, "            ")
-        << "          </Geometry>\n"
+        << data_item(h5ref, g + "/surface_positions", pos_d, "Float", 8, "            ") << "          </Geometry>\n"
         << "          <Attribute Name=\"volume_node\" AttributeType=\"Scalar\" Center=\"Node\">\n"
-        << data_item(h5ref, "/mesh/surface/nodes", vnode_d, "Int", 4, "            ")
-        << "          </Attribute>\n"
+        << data_item(h5ref, "/mesh/surface/nodes", vnode_d, "Int", 4, "            ") << "          </Attribute>\n"
         << "        </Grid>\n"
         << "      </Grid>\n";
     }

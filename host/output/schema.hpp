@@ -72,19 +72,19 @@ StoredSurface read_surface_group(const File& f);
 /// Quantities are in normalised model units (length unit = s input units; time unit = the
 /// model's t in [0, 1]); energies in the model's units (shear modulus x normalised volume).
 struct SnapshotRecord {
-  std::int64_t step = 0;         ///< time-step index (0 = initial state)
-  double t = 0;                  ///< model time t = step * dt
-  double dt = 0;                 ///< time step
-  double alpha = 0;              ///< growth parameter alpha(t) of model.md
-  double H = 0;                  ///< cortical thickness H(t), normalised length
-  double elastic_energy = 0;     ///< total elastic energy
-  double kinetic_energy = 0;     ///< total kinetic energy sum m v^2 / 2
-  std::int64_t inverted = 0;     ///< number of inverted tets (J <= 0 or degenerate branch) at this step
-  double area = 0;               ///< outer surface area, normalised units^2
-  double volume = 0;             ///< enclosed volume, normalised units^3
-  double gi = 0;                 ///< gyrification index = area / convex-hull area
-  MatX3r surface_positions;      ///< #V x 3, rows follow /mesh/surface/nodes
-  MatX3r node_positions;         ///< optional #N x 3 all nodes (0 rows = not stored)
+  std::int64_t step = 0;      ///< time-step index (0 = initial state)
+  double t = 0;               ///< model time t = step * dt
+  double dt = 0;              ///< time step
+  double alpha = 0;           ///< growth parameter alpha(t) of model.md
+  double H = 0;               ///< cortical thickness H(t), normalised length
+  double elastic_energy = 0;  ///< total elastic energy
+  double kinetic_energy = 0;  ///< total kinetic energy sum m v^2 / 2
+  std::int64_t inverted = 0;  ///< number of inverted tets (J <= 0 or degenerate branch) at this step
+  double area = 0;            ///< outer surface area, normalised units^2
+  double volume = 0;          ///< enclosed volume, normalised units^3
+  double gi = 0;              ///< gyrification index = area / convex-hull area
+  MatX3r surface_positions;   ///< #V x 3, rows follow /mesh/surface/nodes
+  MatX3r node_positions;      ///< optional #N x 3 all nodes (0 rows = not stored)
 };
 
 /// "/snapshots/000500" for step 500 (7+ digits for steps >= 10^6).

@@ -1,5 +1,6 @@
 #include "host/sim/run.hpp"
 
+#include <fmt/format.h>
 #include <omp.h>
 #include <spdlog/spdlog.h>
 
@@ -8,7 +9,6 @@
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
-#include <fmt/format.h>
 #include <fstream>
 #include <sstream>
 
@@ -55,7 +55,7 @@ RunMemoryEstimate estimate_run_memory(index_t nodes, index_t tets, index_t surfa
                                       std::size_t num_snapshots, bool snapshot_nodes) {
   // Byte counts of the containers named in run.hpp (doubles 8 B, index_t 4 B), in int64.
   const size64_t N = nodes, T = tets, S = surface_vertices, F = surface_faces;
-  const size64_t tet_mesh = 28 * N + 24 * T + 12 * F;  // nodes, node ids | tets, tet ids, domains | file triangles
+  const size64_t tet_mesh = 28 * N + 24 * T + 12 * F;    // nodes, node ids | tets, tet ids, domains | file triangles
   const size64_t tet_surface = 4 * N + 52 * S + 16 * F;  // node_to_surf | V, normals, surf_to_node | F, face_tet
   const size64_t solver_mesh = 64 * N + 16 * T + 4 * S + 12 * F;  // x0, depth, gr, node_normal | tets | ...
   RunMemoryEstimate e;
@@ -91,12 +91,18 @@ MemoryLimit parse_memory_limit(const std::string& text, const std::string& what)
   double mult = 1;
   std::string suffix = text.substr(pos);
   if (suffix.size() == 2 && (suffix[1] == 'B' || suffix[1] == 'b')) suffix.pop_back();  // "512MB" = "512M"
-  if (suffix.empty()) mult = 1;
-  else if (suffix == "K" || suffix == "k") mult = 1024.0;
-  else if (suffix == "M" || suffix == "m") mult = 1024.0 * 1024;
-  else if (suffix == "G" || suffix == "g") mult = 1024.0 * 1024 * 1024;
-  else if (suffix == "T" || suffix == "t") mult = 1024.0 * 1024 * 1024 * 1024;
-  else bad();
+  if (suffix.empty())
+    mult = 1;
+  else if (suffix == "K" || suffix == "k")
+    mult = 1024.0;
+  else if (suffix == "M" || suffix == "m")
+    mult = 1024.0 * 1024;
+  else if (suffix == "G" || suffix == "g")
+    mult = 1024.0 * 1024 * 1024;
+  else if (suffix == "T" || suffix == "t")
+    mult = 1024.0 * 1024 * 1024 * 1024;
+  else
+    bad();
   if (!(std::isfinite(v) && v > 0) || v * mult > 9.0e18) bad();
   m.bytes = static_cast<size64_t>(v * mult);
   m.enforce = true;
@@ -164,20 +170,21 @@ MemoryLimit resolve_memory_limit(const std::string& option) {
 }
 
 std::string describe_run_memory(const RunMemoryEstimate& est, std::size_t num_snapshots, const MemoryLimit& limit) {
-  return fmt::format("estimated memory {} (solver {}, mesh and setup {}, {} snapshots {}); {}", format_bytes(est.total()),
-                     format_bytes(est.solver), format_bytes(est.host), num_snapshots, format_bytes(est.snapshots),
+  return fmt::format("estimated memory {} (solver {}, mesh and setup {}, {} snapshots {}); {}",
+                     format_bytes(est.total()), format_bytes(est.solver), format_bytes(est.host), num_snapshots,
+                     format_bytes(est.snapshots),
                      limit.enforce ? fmt::format("limit {} ({})", format_bytes(limit.bytes), limit.source)
                                    : std::string("no memory limit checked"));
 }
 
 void check_run_memory(const RunMemoryEstimate& est, const MemoryLimit& limit, const std::string& what) {
   if (!limit.enforce || est.total() <= limit.bytes) return;
-  throw DataError("memory",
-                  fmt::format("{}: the run needs about {} (solver {}, mesh and setup {}, snapshots {}) but {} allows {}; "
-                              "use a coarser mesh, fewer snapshots (or no --snapshot-nodes), a machine with more "
-                              "memory, or override the check with --memory-limit SIZE|off (or CORTEXFOLD_MEMORY_LIMIT)",
-                              what, format_bytes(est.total()), format_bytes(est.solver), format_bytes(est.host),
-                              format_bytes(est.snapshots), limit.source, format_bytes(limit.bytes)));
+  throw DataError(
+      "memory", fmt::format("{}: the run needs about {} (solver {}, mesh and setup {}, snapshots {}) but {} allows {}; "
+                            "use a coarser mesh, fewer snapshots (or no --snapshot-nodes), a machine with more "
+                            "memory, or override the check with --memory-limit SIZE|off (or CORTEXFOLD_MEMORY_LIMIT)",
+                            what, format_bytes(est.total()), format_bytes(est.solver), format_bytes(est.host),
+                            format_bytes(est.snapshots), limit.source, format_bytes(limit.bytes)));
 }
 
 namespace {
@@ -239,7 +246,8 @@ RunSummary run_simulation(const RunSpec& spec) {
   // The member's anatomy: M_ab applied to the normalised reference nodes.
   TetMesh mesh = spec.mesh;
   const Eigen::Matrix3d M = perturbation_matrix(spec.perturb_a, spec.perturb_b);
-  for (Eigen::Index i = 0; i < mesh.nodes.rows(); ++i) mesh.nodes.row(i) = (M * mesh.nodes.row(i).transpose()).transpose();
+  for (Eigen::Index i = 0; i < mesh.nodes.rows(); ++i)
+    mesh.nodes.row(i) = (M * mesh.nodes.row(i).transpose()).transpose();
   TetSurface surf = extract_surface(mesh);
   const std::vector<long long> snap_steps = resolve_snapshot_steps(spec.snapshot_steps, spec.steps);
   // Estimated and checked before the solver state is allocated.
@@ -264,18 +272,21 @@ RunSummary run_simulation(const RunSpec& spec) {
     read_checkpoint_group(f, sim);
     for (long long s : h5::list_snapshots(f)) snaps.push_back(h5::read_snapshot(f, s, true));
     summary.resumed_at = sim.step_count();
-    if (!spec.quiet) spdlog::info("{}: resumed from {} at step {} (t = {:.6g})", spec.label, ckpt.string(), sim.step_count(), sim.time());
+    if (!spec.quiet)
+      spdlog::info("{}: resumed from {} at step {} (t = {:.6g})", spec.label, ckpt.string(), sim.step_count(),
+                   sim.time());
   }
   if (sim.step_count() > spec.steps)
     throw DataError("checkpoint-mismatch", fmt::format("{}: checkpoint is at step {}, beyond this run's {} steps",
                                                        ckpt.string(), sim.step_count(), spec.steps));
   if (!spec.quiet) {
-    spdlog::info("{}: {} nodes, {} tets, {} surface vertices; a = {:.4g}, dt = {:.4g}, {} steps to t = {:.4g}; "
-                 "perturbation a = {}, b = {}; {} threads, scatter {} ({} colours), kernels {}",
-                 spec.label, mesh.num_nodes(), mesh.num_tets(), surf.surface.num_vertices(), sim.config().solver.a,
-                 sim.dt(), spec.steps, static_cast<double>(spec.steps) * sim.dt(), spec.perturb_a, spec.perturb_b,
-                 omp_get_max_threads(), scatter_variant_name(sim.config().solver.scatter),
-                 sim.solver().schedule().num_colours(), sim.solver().kernel_isa());
+    spdlog::info(
+        "{}: {} nodes, {} tets, {} surface vertices; a = {:.4g}, dt = {:.4g}, {} steps to t = {:.4g}; "
+        "perturbation a = {}, b = {}; {} threads, scatter {} ({} colours), kernels {}",
+        spec.label, mesh.num_nodes(), mesh.num_tets(), surf.surface.num_vertices(), sim.config().solver.a, sim.dt(),
+        spec.steps, static_cast<double>(spec.steps) * sim.dt(), spec.perturb_a, spec.perturb_b, omp_get_max_threads(),
+        scatter_variant_name(sim.config().solver.scatter), sim.solver().schedule().num_colours(),
+        sim.solver().kernel_isa());
   }
 
   Progress progress(spec.label, spec.steps, "steps", spec.quiet);

@@ -32,17 +32,17 @@ struct RunSpec {
   /// nodes about their mean (the origin after normalisation) before anything is derived from
   /// them (depth, normals, core mask): the member simulates the deformed anatomy B_ab.
   double perturb_a = 1.0, perturb_b = 1.0;
-  long long steps = 0;                  ///< total number of steps of the run
+  long long steps = 0;                    ///< total number of steps of the run
   std::vector<long long> snapshot_steps;  ///< steps to snapshot (0 and `steps` are always added)
   std::filesystem::path out;
-  std::filesystem::path checkpoint;     ///< "" -> "<out>.ckpt.h5"
-  long long checkpoint_every = 0;       ///< steps between checkpoints (0: none by count)
-  double checkpoint_seconds = 0;        ///< wall seconds between checkpoints (0: none by time)
-  bool resume = true;                   ///< continue from an existing checkpoint of this run
-  bool snapshot_nodes = false;          ///< also store every node position in snapshots
+  std::filesystem::path checkpoint;  ///< "" -> "<out>.ckpt.h5"
+  long long checkpoint_every = 0;    ///< steps between checkpoints (0: none by count)
+  double checkpoint_seconds = 0;     ///< wall seconds between checkpoints (0: none by time)
+  bool resume = true;                ///< continue from an existing checkpoint of this run
+  bool snapshot_nodes = false;       ///< also store every node position in snapshots
   bool quiet = false;
   std::string command_line;
-  std::string label = "simulate";       ///< progress-line prefix
+  std::string label = "simulate";  ///< progress-line prefix
   /// Memory the run may use (parse_memory_limit syntax: "512M", "8G", "off"); "" = the
   /// CORTEXFOLD_MEMORY_LIMIT environment variable, else the machine's available memory.
   std::string memory_limit;
@@ -100,8 +100,8 @@ Eigen::Matrix3d perturbation_matrix(double a, double b);
 std::vector<long long> resolve_snapshot_steps(const std::vector<long long>& requested, long long steps);
 
 struct RunSummary {
-  long long steps_done = 0;       ///< steps taken by this process (0 when resumed at the end)
-  long long resumed_at = -1;      ///< step the checkpoint resumed from, -1 for a fresh start
+  long long steps_done = 0;   ///< steps taken by this process (0 when resumed at the end)
+  long long resumed_at = -1;  ///< step the checkpoint resumed from, -1 for a fresh start
   double wall_seconds = 0;
   double final_gi = 0;
   long long final_inverted = 0;

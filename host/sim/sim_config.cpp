@@ -1,17 +1,17 @@
-#include <algorithm>
 #include "host/sim/sim_config.hpp"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
+#include <algorithm>
 #include <charconv>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "host/core/error.hpp"
 
@@ -56,13 +56,19 @@ const std::vector<Entry>& table() {
     R("growth", "H1", [](SimConfig& c) { return &c.solver.growth.H1; });
     R("growth", "sharpness", [](SimConfig& c) { return &c.solver.growth.sharpness; });
     v.push_back({"growth", "mode", Kind::String, nullptr,
-                 [](const SimConfig& c) { return std::string(c.solver.growth_mode == GrowthMode::Isotropic ? "isotropic" : "tangential"); },
+                 [](const SimConfig& c) {
+                   return std::string(c.solver.growth_mode == GrowthMode::Isotropic ? "isotropic" : "tangential");
+                 },
                  [](SimConfig& c, const std::string& s) {
-                   if (s == "tangential") c.solver.growth_mode = GrowthMode::Tangential;
-                   else if (s == "isotropic") c.solver.growth_mode = GrowthMode::Isotropic;
-                   else return false;
+                   if (s == "tangential")
+                     c.solver.growth_mode = GrowthMode::Tangential;
+                   else if (s == "isotropic")
+                     c.solver.growth_mode = GrowthMode::Isotropic;
+                   else
+                     return false;
                    return true;
-                 }, "tangential, isotropic"});
+                 },
+                 "tangential, isotropic"});
     B("core", "enabled", [](SimConfig& c) { return &c.core.enabled; });
     R("core", "cx", [](SimConfig& c) { return &c.core.cx; });
     R("core", "sx", [](SimConfig& c) { return &c.core.sx; });
@@ -162,8 +168,8 @@ void apply_toml_table(const toml::table& root, const std::string& source, SimCon
       throw UsageError(fmt::format("{}:{}: key '{}' is outside any [section]; put it under its section (sections: {})",
                                    source, sline, section, known_keys_hint("")));
     if (!known)
-      throw UsageError(fmt::format("{}:{}: unknown section '{}' (known: {})", source, sline, section,
-                                   known_keys_hint("")));
+      throw UsageError(
+          fmt::format("{}:{}: unknown section '{}' (known: {})", source, sline, section, known_keys_hint("")));
     for (const auto& [kk, val] : *tab) {
       const std::string key(kk.str());
       const long line = static_cast<long>(val.source().begin.line);
@@ -176,21 +182,27 @@ void apply_toml_table(const toml::table& root, const std::string& source, SimCon
       };
       switch (e->kind) {
         case Kind::Real:
-          if (auto d = val.value<double>(); d && std::isfinite(*d)) *static_cast<real_t*>(e->field(cfg)) = *d;
-          else type_error(d ? "a finite number" : "a number");
+          if (auto d = val.value<double>(); d && std::isfinite(*d))
+            *static_cast<real_t*>(e->field(cfg)) = *d;
+          else
+            type_error(d ? "a finite number" : "a number");
           break;
         case Kind::Bool:
-          if (auto b = val.as_boolean()) *static_cast<bool*>(e->field(cfg)) = b->get();
-          else type_error("true or false");
+          if (auto b = val.as_boolean())
+            *static_cast<bool*>(e->field(cfg)) = b->get();
+          else
+            type_error("true or false");
           break;
         case Kind::Int:
           if (auto i = val.as_integer(); i && i->get() >= INT32_MIN && i->get() <= INT32_MAX)
             *static_cast<index_t*>(e->field(cfg)) = static_cast<index_t>(i->get());
-          else type_error(i ? "an integer in the 32-bit range" : "an integer");
+          else
+            type_error(i ? "an integer in the 32-bit range" : "an integer");
           break;
         case Kind::String:
           if (auto s = val.as_string()) {
-            if (!e->set_str(cfg, s->get())) type_error(("one of " + std::string(e->allowed) + ", not '" + s->get() + "'").c_str());
+            if (!e->set_str(cfg, s->get()))
+              type_error(("one of " + std::string(e->allowed) + ", not '" + s->get() + "'").c_str());
           } else {
             type_error("a string");
           }
@@ -203,7 +215,8 @@ void apply_toml_table(const toml::table& root, const std::string& source, SimCon
 
 std::string apply_toml_config(const std::string& path, SimConfig& cfg) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw IoError("config file " + path + " is a folder, expected a TOML file");
+  if (std::filesystem::is_directory(path, ec))
+    throw IoError("config file " + path + " is a folder, expected a TOML file");
   std::ifstream in(path);
   if (!in) throw IoError("cannot read config file " + path);
   std::stringstream ss;
@@ -220,8 +233,12 @@ void apply_config_assignment(const std::string& a, SimConfig& cfg) {
     throw UsageError("--set '" + a + "': expected section.key=value, e.g. growth.alpha1=1.85");
   const std::string section = a.substr(0, dot), key = a.substr(dot + 1, eq - dot - 1), value = a.substr(eq + 1);
   const Entry* e = find_entry(section, key);
-  if (!e) throw UsageError("--set: unknown key '" + section + "." + key + "' (known in [" + section + "]: " + known_keys_hint(section) + ")");
-  auto bad = [&](const char* want) { throw UsageError("--set " + a + ": " + section + "." + key + " must be " + want); };
+  if (!e)
+    throw UsageError("--set: unknown key '" + section + "." + key + "' (known in [" + section +
+                     "]: " + known_keys_hint(section) + ")");
+  auto bad = [&](const char* want) {
+    throw UsageError("--set " + a + ": " + section + "." + key + " must be " + want);
+  };
   switch (e->kind) {
     case Kind::Real: {
       double d = 0;
@@ -232,9 +249,12 @@ void apply_config_assignment(const std::string& a, SimConfig& cfg) {
       break;
     }
     case Kind::Bool:
-      if (value == "true" || value == "1") *static_cast<bool*>(e->field(cfg)) = true;
-      else if (value == "false" || value == "0") *static_cast<bool*>(e->field(cfg)) = false;
-      else bad("true or false");
+      if (value == "true" || value == "1")
+        *static_cast<bool*>(e->field(cfg)) = true;
+      else if (value == "false" || value == "0")
+        *static_cast<bool*>(e->field(cfg)) = false;
+      else
+        bad("true or false");
       break;
     case Kind::Int: {
       int i = 0;
@@ -259,10 +279,18 @@ std::string sim_config_to_toml(const SimConfig& c0) {
       cur = e.section;
     }
     switch (e.kind) {
-      case Kind::Real: out += fmt::format("{} = {}\n", e.key, *static_cast<real_t*>(e.field(c))); break;
-      case Kind::Bool: out += fmt::format("{} = {}\n", e.key, *static_cast<bool*>(e.field(c)) ? "true" : "false"); break;
-      case Kind::Int: out += fmt::format("{} = {}\n", e.key, *static_cast<index_t*>(e.field(c))); break;
-      case Kind::String: out += fmt::format("{} = \"{}\"\n", e.key, e.get_str(c)); break;
+      case Kind::Real:
+        out += fmt::format("{} = {}\n", e.key, *static_cast<real_t*>(e.field(c)));
+        break;
+      case Kind::Bool:
+        out += fmt::format("{} = {}\n", e.key, *static_cast<bool*>(e.field(c)) ? "true" : "false");
+        break;
+      case Kind::Int:
+        out += fmt::format("{} = {}\n", e.key, *static_cast<index_t*>(e.field(c)));
+        break;
+      case Kind::String:
+        out += fmt::format("{} = \"{}\"\n", e.key, e.get_str(c));
+        break;
     }
   }
   return out;
@@ -273,10 +301,18 @@ std::string sim_config_to_json(const SimConfig& c0) {
   nlohmann::ordered_json j;
   for (const auto& e : table()) {
     switch (e.kind) {
-      case Kind::Real: j[e.section][e.key] = *static_cast<real_t*>(e.field(c)); break;
-      case Kind::Bool: j[e.section][e.key] = *static_cast<bool*>(e.field(c)); break;
-      case Kind::Int: j[e.section][e.key] = *static_cast<index_t*>(e.field(c)); break;
-      case Kind::String: j[e.section][e.key] = e.get_str(c); break;
+      case Kind::Real:
+        j[e.section][e.key] = *static_cast<real_t*>(e.field(c));
+        break;
+      case Kind::Bool:
+        j[e.section][e.key] = *static_cast<bool*>(e.field(c));
+        break;
+      case Kind::Int:
+        j[e.section][e.key] = *static_cast<index_t*>(e.field(c));
+        break;
+      case Kind::String:
+        j[e.section][e.key] = e.get_str(c);
+        break;
     }
   }
   j["derived"]["dt"] = c.solver.time_step();

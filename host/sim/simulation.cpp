@@ -1,14 +1,14 @@
 #include "host/sim/simulation.hpp"
 
 #include <fmt/format.h>
-#include <nanoflann.hpp>
-#include <mutex>
-#include <set>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
+#include <nanoflann.hpp>
+#include <set>
 
 #include "host/core/error.hpp"
 #include "kernels/contact.hpp"
@@ -21,11 +21,16 @@ namespace {
 struct RowCloud {
   const MatX3r* m;
   size_t kdtree_get_point_count() const { return static_cast<size_t>(m->rows()); }
-  real_t kdtree_get_pt(size_t i, size_t d) const { return (*m)(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(d)); }
+  real_t kdtree_get_pt(size_t i, size_t d) const {
+    return (*m)(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(d));
+  }
   template <class BBox>
-  bool kdtree_get_bbox(BBox&) const { return false; }
+  bool kdtree_get_bbox(BBox&) const {
+    return false;
+  }
 };
-using RowTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<real_t, RowCloud>, RowCloud, 3, index_t>;
+using RowTree =
+    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<real_t, RowCloud>, RowCloud, 3, index_t>;
 
 }  // namespace
 
@@ -177,10 +182,11 @@ Simulation::Simulation(const TetMesh& mesh, TetSurface surf, const SimConfig& cf
         cfg_.solver.dt_factor));
   }
   if (info_.cortex_unresolved)
-    warn_once(fmt::format("{}: H(0) = {:.3g} spans fewer than 1.5 element layers (1.5 a = {:.3g}); the cortex is "
-                          "not resolved and folds will be few and coarse: refine the mesh near the surface "
-                          "(cortexfold mesh)",
-                          mesh_.source, cfg_.solver.growth.H(0.0), 1.5 * cfg_.solver.a));
+    warn_once(
+        fmt::format("{}: H(0) = {:.3g} spans fewer than 1.5 element layers (1.5 a = {:.3g}); the cortex is "
+                    "not resolved and folds will be few and coarse: refine the mesh near the surface "
+                    "(cortexfold mesh)",
+                    mesh_.source, cfg_.solver.growth.H(0.0), 1.5 * cfg_.solver.a));
 }
 
 void Simulation::check_step_or_throw() const {
@@ -264,7 +270,8 @@ MatX3r Simulation::surface_positions() const {
   const auto& x = solver_.x();
   MatX3r X(static_cast<Eigen::Index>(surf_.surf_to_node.size()), 3);
   for (size_t s = 0; s < surf_.surf_to_node.size(); ++s)
-    for (int d = 0; d < 3; ++d) X(static_cast<Eigen::Index>(s), d) = x[3 * static_cast<size_t>(surf_.surf_to_node[s].v) + d];
+    for (int d = 0; d < 3; ++d)
+      X(static_cast<Eigen::Index>(s), d) = x[3 * static_cast<size_t>(surf_.surf_to_node[s].v) + d];
   return X;
 }
 

@@ -26,8 +26,8 @@ struct SimConfig {
   /// (mean + min surface edge length)/2 (model.md §2); give a > 0 to fix it (the seed code
   /// uses 0.01 whatever the mesh).
   SimConfig() { solver.a = 0.0; }
-  SolverParams solver{};  ///< mechanics, growth schedule, contact, scatter variant
-  CoreMask core{};        ///< non-growing core (default on, reference values)
+  SolverParams solver{};     ///< mechanics, growth schedule, contact, scatter variant
+  CoreMask core{};           ///< non-growing core (default on, reference values)
   bool exact_depth = false;  ///< y_i to the nearest surface triangle instead of vertex
   /// Midplane: when solver.contact.midplane is set and midplane_auto is true, y_mid is derived
   /// from the reference mesh as (y_min + y_max)/2 (the references add instead of averaging).
@@ -44,13 +44,13 @@ std::vector<real_t> depth_to_surface_for_nodes(const MatX3r& nodes, const TetSur
 
 /// What setup derived (for logs and the output file).
 struct SimSetupInfo {
-  real_t a = 0;                  ///< mesh spacing used
-  bool a_estimated = false;      ///< a came from the surface edges
-  real_t y_mid = 0;              ///< midplane used (when enabled)
+  real_t a = 0;              ///< mesh spacing used
+  bool a_estimated = false;  ///< a came from the surface edges
+  real_t y_mid = 0;          ///< midplane used (when enabled)
   real_t min_depth = 0, max_depth = 0;
-  index_t core_nodes = 0;        ///< nodes with gr == 0
-  StableStepReport stable{};     ///< stable step from element altitudes
-  bool dt_above_stable = false;  ///< dt > stable.dt_cfl (warned)
+  index_t core_nodes = 0;          ///< nodes with gr == 0
+  StableStepReport stable{};       ///< stable step from element altitudes
+  bool dt_above_stable = false;    ///< dt > stable.dt_cfl (warned)
   bool cortex_unresolved = false;  ///< H(0) < 1.5 a (warned)
 };
 

@@ -63,8 +63,9 @@ std::vector<Member> StudyGrid::members() const {
 int StudyGrid::reference_index() const {
   for (const Member& m : members())
     if (m.is_reference()) return m.index;
-  throw UsageError("the grid has no member with a = b = 1: the reference simulation S_ref = S_{1,1} is needed "
-                   "for every comparison; include 1.0 in both grid.a and grid.b");
+  throw UsageError(
+      "the grid has no member with a = b = 1: the reference simulation S_ref = S_{1,1} is needed "
+      "for every comparison; include 1.0 in both grid.a and grid.b");
 }
 
 }  // namespace cf

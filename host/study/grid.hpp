@@ -16,7 +16,7 @@ struct AxisRange {
 
 /// One member of the study.
 struct Member {
-  int index = 0;    ///< 0-based member number: ia * nb + ib (the Slurm array index)
+  int index = 0;  ///< 0-based member number: ia * nb + ib (the Slurm array index)
   int ia = 0, ib = 0;
   double a = 1, b = 1;
   /// "a0.9000_b1.0200": stable across reruns, used in file names.

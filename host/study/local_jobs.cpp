@@ -48,7 +48,8 @@ pid_t start_member(const MemberProcessSpec& spec, int member) {
 
 std::string describe_status(int status) {
   if (WIFEXITED(status)) return fmt::format("exit code {}", WEXITSTATUS(status));
-  if (WIFSIGNALED(status)) return fmt::format("killed by signal {} ({})", WTERMSIG(status), ::strsignal(WTERMSIG(status)));
+  if (WIFSIGNALED(status))
+    return fmt::format("killed by signal {} ({})", WTERMSIG(status), ::strsignal(WTERMSIG(status)));
   return "unknown status";
 }
 
@@ -69,7 +70,8 @@ void run_member_processes(const MemberProcessSpec& spec, const std::function<voi
       forwarded = sig;
     }
     // Start children while there is room, no failure and no stop request.
-    while (!sig && first_failure.empty() && next < spec.members.size() && static_cast<int>(running.size()) < spec.jobs) {
+    while (!sig && first_failure.empty() && next < spec.members.size() &&
+           static_cast<int>(running.size()) < spec.jobs) {
       const pid_t pid = start_member(spec, spec.members[next]);
       running[pid] = next++;
     }
@@ -95,9 +97,10 @@ void run_member_processes(const MemberProcessSpec& spec, const std::function<voi
     } else if (stopped && (forwarded || stop_requested())) {
       interrupted = true;
     } else if (first_failure.empty()) {
-      first_failure = fmt::format("member {} ({}) failed ({}); its messages are above. Fix the cause and rerun: "
-                                  "completed members are kept and interrupted ones resume from their checkpoints",
-                                  spec.members[k], spec.names[k], describe_status(status));
+      first_failure = fmt::format(
+          "member {} ({}) failed ({}); its messages are above. Fix the cause and rerun: "
+          "completed members are kept and interrupted ones resume from their checkpoints",
+          spec.members[k], spec.names[k], describe_status(status));
       if (!spec.quiet) spdlog::error("study: {}; waiting for the members still running", first_failure);
     }
   }

@@ -63,8 +63,7 @@ SlurmScripts write_slurm_scripts(const SlurmOptions& o) {
   std::ostringstream mer;
   mer << header(o, o.job_name + "-merge", "merge.log", o.cpus_per_task) << "set -euo pipefail\n"
       << "export OMP_NUM_THREADS=\"${SLURM_CPUS_PER_TASK:-" << o.cpus_per_task << "}\"\n"
-      << "exec " << q(o.binary.string()) << " study" << cfg << " --out " << q(o.out_dir.string())
-      << " --merge\n";
+      << "exec " << q(o.binary.string()) << " study" << cfg << " --out " << q(o.out_dir.string()) << " --merge\n";
   std::ostringstream sub;
   sub << "#!/bin/bash\n"
       << "# Submits the member array, then the merge job to run after every member succeeded.\n"

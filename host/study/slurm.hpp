@@ -8,15 +8,15 @@
 namespace cf {
 
 struct SlurmOptions {
-  std::filesystem::path binary;     ///< absolute path of the cortexfold executable
-  std::filesystem::path config;     ///< absolute path of the study config ("" = embedded default)
-  std::filesystem::path out_dir;    ///< study output folder (absolute)
-  int members = 0;                  ///< array size
+  std::filesystem::path binary;   ///< absolute path of the cortexfold executable
+  std::filesystem::path config;   ///< absolute path of the study config ("" = embedded default)
+  std::filesystem::path out_dir;  ///< study output folder (absolute)
+  int members = 0;                ///< array size
   int cpus_per_task = 2;
-  int max_parallel = 0;             ///< "%N" throttle of the array (0: none)
-  std::string partition;            ///< "" = cluster default
+  int max_parallel = 0;   ///< "%N" throttle of the array (0: none)
+  std::string partition;  ///< "" = cluster default
   std::string time_limit = "24:00:00";
-  std::string mem_per_task;         ///< e.g. "4G"; "" = cluster default
+  std::string mem_per_task;  ///< e.g. "4G"; "" = cluster default
   std::string job_name = "cortexfold";
 };
 

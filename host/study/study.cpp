@@ -1,19 +1,18 @@
 #include "host/study/study.hpp"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <omp.h>
 #include <signal.h>
+#include <spdlog/spdlog.h>
 #include <sys/file.h>
 #include <unistd.h>
 
-#include <cerrno>
-#include <spdlog/spdlog.h>
-
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <fmt/format.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -81,7 +80,8 @@ AxisRange read_axis(StrictTable& g, const std::string& key) {
   g.get(key, v, [](double x) { return x > 0 && std::isfinite(x) ? "" : "must be > 0"; });
   std::vector<double> vals;
   g.get(key + "_values", vals, [](double x) { return x > 0 && std::isfinite(x) ? "" : "must be > 0"; });
-  if (!v.empty() && !vals.empty()) throw UsageError(g.where(key) + ": give " + key + " or " + key + "_values, not both");
+  if (!v.empty() && !vals.empty())
+    throw UsageError(g.where(key) + ": give " + key + " or " + key + "_values, not both");
   if (!vals.empty()) return AxisRange{vals};
   if (v.empty()) return AxisRange::from_range(0.9, 1.1, 0.02);  // the paper's grid
   if (v.size() != 3) throw UsageError(g.where(key) + ": expected [start, stop, step]");
@@ -126,7 +126,8 @@ struct Prepared {
 void make_output_dirs(const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw IoError(dir.string() + ": cannot create the output folder (" + ec.message() + "); choose another --out");
+  if (ec)
+    throw IoError(dir.string() + ": cannot create the output folder (" + ec.message() + "); choose another --out");
 }
 
 // Temporary files ("<name>.tmp-<pid>", host/core/atomic_file.hpp) left by a process that was
@@ -166,9 +167,9 @@ Prepared prepare(const StudyConfig& cfg, bool quiet) {
   // Refused before the probe allocates a solver (host/sim/run.hpp; the limit comes from
   // --memory-limit via CORTEXFOLD_MEMORY_LIMIT, else the available memory).
   TetSurface surf = extract_surface(p.mesh);
-  p.run_memory = estimate_run_memory(p.mesh.num_nodes(), p.mesh.num_tets(), surf.surface.num_vertices(),
-                                     surf.surface.num_faces(), cfg.snapshot_steps.size() + cfg.snapshot_t.size() + 2,
-                                     false);
+  p.run_memory =
+      estimate_run_memory(p.mesh.num_nodes(), p.mesh.num_tets(), surf.surface.num_vertices(), surf.surface.num_faces(),
+                          cfg.snapshot_steps.size() + cfg.snapshot_t.size() + 2, false);
   check_run_memory(p.run_memory, resolve_memory_limit(""), mesh_path);
   Simulation probe(p.mesh, std::move(surf), cfg.sim);
   p.sim = probe.config();
@@ -271,8 +272,8 @@ void write_vec(h5::File& f, const std::string& path, const std::vector<double>& 
   f.write(path, v, {static_cast<hsize_t>(v.size())});
 }
 
-void analyse_member(const StudyConfig& cfg, const Prepared& p, const Member& m, const Member& ref, bool last_member_render,
-                    bool ref_render) {
+void analyse_member(const StudyConfig& cfg, const Prepared& p, const Member& m, const Member& ref,
+                    bool last_member_render, bool ref_render) {
   const fs::path out = member_analysis(cfg, m);
   if (is_complete(out)) return;
   auto R = h5::File::open_read(member_result(cfg, ref));
@@ -325,9 +326,13 @@ void analyse_member(const StudyConfig& cfg, const Prepared& p, const Member& m, 
       for (int c = 0; c < 3; ++c) a.selection[k].push_back(r.b.selection.index[static_cast<size_t>(c)]);
       a.flipped_fraction[k].push_back(r.b.quality.flipped_area_fraction);
       a.degree[k].push_back(r.b.quality.degree);
-      a.detail.push_back({{"step", steps[s]}, {"texture", texture_name(cfg.textures[k])}, {"status", status},
-                          {"selection_member", r.b.selection.index}, {"selection_reference", r.a.selection.index},
-                          {"flipped_member", r.b.quality.flipped}, {"degree_member", r.b.quality.degree},
+      a.detail.push_back({{"step", steps[s]},
+                          {"texture", texture_name(cfg.textures[k])},
+                          {"status", status},
+                          {"selection_member", r.b.selection.index},
+                          {"selection_reference", r.a.selection.index},
+                          {"flipped_member", r.b.quality.flipped},
+                          {"degree_member", r.b.quality.degree},
                           {"smooth_time", r.smooth_time}});
       const bool last = s + 1 == steps.size();
       if (last && last_member_render && k + 1 == nt) {
@@ -501,7 +506,8 @@ StudyConfig parse_study_config(const std::string& text, const std::string& sourc
   mesh.get("path", c.mesh_path);
   if (!c.mesh_path.empty() && fs::path(c.mesh_path).is_relative()) c.mesh_path = (base_dir / c.mesh_path).string();
   if (mesh.has("generate")) {
-    if (!c.mesh_path.empty()) throw UsageError(mesh.where("generate") + ": give mesh.path or [mesh.generate], not both");
+    if (!c.mesh_path.empty())
+      throw UsageError(mesh.where("generate") + ": give mesh.path or [mesh.generate], not both");
     StrictTable g = mesh.sub("generate");
     EllipsoidSpec e;
     std::vector<double> axes{1, 0.8, 0.65};
@@ -551,8 +557,9 @@ StudyConfig parse_study_config(const std::string& text, const std::string& sourc
   sn.get("t", c.snapshot_t, [](double t) { return t >= 0 && std::isfinite(t) ? "" : "must be >= 0"; });
   sn.finish();
   if (!c.snapshot_steps.empty() || !c.snapshot_t.empty()) {
-    const bool after_zero = std::any_of(c.snapshot_steps.begin(), c.snapshot_steps.end(), [](long long s) { return s > 0; }) ||
-                            std::any_of(c.snapshot_t.begin(), c.snapshot_t.end(), [](double t) { return t > 0; });
+    const bool after_zero =
+        std::any_of(c.snapshot_steps.begin(), c.snapshot_steps.end(), [](long long s) { return s > 0; }) ||
+        std::any_of(c.snapshot_t.begin(), c.snapshot_t.end(), [](double t) { return t > 0; });
     if (!after_zero)
       throw UsageError(sn.where(c.snapshot_steps.empty() ? "t" : "steps") +
                        ": the last snapshot must be after step 0 (the run ends at the last snapshot)");
@@ -630,7 +637,8 @@ fs::path run_study(const StudyConfig& cfg, const StudyOptions& opt) {
   // needs the mesh). Not in parse_study_config, so configs can be read where the mesh is not.
   if (!cfg.mesh_path.empty() && !fs::is_regular_file(cfg.mesh_path))
     throw UsageError((cfg.mesh_path_where.empty() ? cfg.source + ": mesh.path" : cfg.mesh_path_where) +
-                     ": no mesh file at " + cfg.mesh_path + " (relative paths are relative to the config file's folder)");
+                     ": no mesh file at " + cfg.mesh_path +
+                     " (relative paths are relative to the config file's folder)");
   make_output_dirs(cfg.out_dir);
   check_writable(cfg.out_dir / "summary.h5");
   if (opt.slurm) {

@@ -65,15 +65,15 @@ StudyConfig parse_study_config(const std::string& toml_text, const std::string& 
 StudyConfig load_study_config(const std::string& path);  ///< "" = the embedded default
 
 struct StudyOptions {
-  int member = -1;      ///< >= 0: run only this member's simulation (a Slurm array task)
-  bool merge = false;   ///< only analyse the member files and write the summary
-  bool slurm = false;   ///< only write the Slurm scripts
+  int member = -1;     ///< >= 0: run only this member's simulation (a Slurm array task)
+  bool merge = false;  ///< only analyse the member files and write the summary
+  bool slurm = false;  ///< only write the Slurm scripts
   bool quiet = false;
   bool figures = true;
-  int jobs = -1;        ///< >= 0 overrides [parallel] jobs (needs `binary`; MPI ranks ignore it)
+  int jobs = -1;                   ///< >= 0 overrides [parallel] jobs (needs `binary`; MPI ranks ignore it)
   int mpi_rank = 0, mpi_size = 1;  ///< members are shared round-robin among ranks
   std::function<void()> barrier;   ///< called after the simulations (MPI: every rank waits)
-  std::string binary;   ///< absolute path of this executable (Slurm scripts)
+  std::string binary;              ///< absolute path of this executable (Slurm scripts)
   std::string config_path;
 };
 

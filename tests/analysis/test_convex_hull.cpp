@@ -5,10 +5,10 @@
 #include <numbers>
 #include <random>
 
-#include "host/core/error.hpp"
 #include "host/analysis/convex_hull.hpp"
 #include "host/analysis/icosphere.hpp"
 #include "host/analysis/input_check.hpp"
+#include "host/core/error.hpp"
 
 using namespace cf;
 using namespace cf::analysis;

@@ -3,10 +3,10 @@
 
 #include <cmath>
 
-#include "host/core/error.hpp"
 #include "host/analysis/affine_fit.hpp"
 #include "host/analysis/correlation.hpp"
 #include "host/analysis/icosphere.hpp"
+#include "host/core/error.hpp"
 
 using namespace cf;
 using namespace cf::analysis;

@@ -117,8 +117,7 @@ TEST(InputCheck, TorusHasWrongEulerCharacteristic) {
   int f = 0;
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) {
-      const int a = i * n + j, b = ((i + 1) % n) * n + j, c = ((i + 1) % n) * n + (j + 1) % n,
-                d = i * n + (j + 1) % n;
+      const int a = i * n + j, b = ((i + 1) % n) * n + j, c = ((i + 1) % n) * n + (j + 1) % n, d = i * n + (j + 1) % n;
       s.F.row(f++) << a, b, c;
       s.F.row(f++) << a, c, d;
     }

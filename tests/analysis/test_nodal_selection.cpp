@@ -3,13 +3,13 @@
 
 #include <cmath>
 
-#include "host/core/error.hpp"
 #include "host/analysis/eigensolver.hpp"
 #include "host/analysis/icosphere.hpp"
 #include "host/analysis/nodal_domains.hpp"
 #include "host/analysis/operators.hpp"
 #include "host/analysis/selection.hpp"
 #include "host/analysis/spherical_map.hpp"
+#include "host/core/error.hpp"
 
 using namespace cf;
 using namespace cf::analysis;

@@ -3,16 +3,16 @@
 
 #include <Eigen/Eigenvalues>
 #include <array>
-#include <map>
 #include <cmath>
+#include <map>
 #include <numbers>
 
-#include "host/core/error.hpp"
 #include "host/analysis/correlation.hpp"
 #include "host/analysis/icosphere.hpp"
 #include "host/analysis/operators.hpp"
 #include "host/analysis/textures.hpp"
 #include "host/analysis/topology.hpp"
+#include "host/core/error.hpp"
 
 using namespace cf;
 using namespace cf::analysis;

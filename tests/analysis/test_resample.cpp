@@ -3,10 +3,10 @@
 
 #include <cmath>
 
-#include "host/core/error.hpp"
 #include "host/analysis/correlation.hpp"
 #include "host/analysis/icosphere.hpp"
 #include "host/analysis/resample.hpp"
+#include "host/core/error.hpp"
 
 using namespace cf;
 using namespace cf::analysis;

@@ -4,13 +4,13 @@
 
 #include <cmath>
 
-#include "host/core/error.hpp"
 #include "host/analysis/eigensolver.hpp"
 #include "host/analysis/icosphere.hpp"
 #include "host/analysis/operators.hpp"
 #include "host/analysis/smoothing.hpp"
 #include "host/analysis/sparse_cholesky.hpp"
 #include "host/analysis/textures.hpp"
+#include "host/core/error.hpp"
 
 using namespace cf;
 using namespace cf::analysis;

@@ -29,13 +29,21 @@ namespace {
 
 const char* extension() {
   switch (CF_FUZZ_FORMAT) {
-    case CF_FUZZ_NETGEN: case CF_FUZZ_MEDIT: return ".mesh";
-    case CF_FUZZ_GMSH: return ".msh";
-    case CF_FUZZ_VTU: return ".vtu";
-    case CF_FUZZ_OFF: return ".off";
-    case CF_FUZZ_STL: return ".stl";
-    case CF_FUZZ_PLY: return ".ply";
-    default: return ".gii";
+    case CF_FUZZ_NETGEN:
+    case CF_FUZZ_MEDIT:
+      return ".mesh";
+    case CF_FUZZ_GMSH:
+      return ".msh";
+    case CF_FUZZ_VTU:
+      return ".vtu";
+    case CF_FUZZ_OFF:
+      return ".off";
+    case CF_FUZZ_STL:
+      return ".stl";
+    case CF_FUZZ_PLY:
+      return ".ply";
+    default:
+      return ".gii";
   }
 }
 

@@ -87,11 +87,13 @@ TEST(CmdMesh, BadValuesAreUsageErrorsNamingTheOption) {
 TEST(CmdMesh, UnwritableOutputIsIoErrorBeforeMeshing) {
   CF_REQUIRE_BINARY();
   const fs::path d = test::scratch_dir("cmd_mesh_io");
-  const CmdResult r = run("mesh ellipsoid --axes 1,1,1 --size 0.01 -o '" + (d / "no/such/dir/x.mesh").string() + "'", d);
+  const CmdResult r =
+      run("mesh ellipsoid --axes 1,1,1 --size 0.01 -o '" + (d / "no/such/dir/x.mesh").string() + "'", d);
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("no/such/dir"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("nodes:"), std::string::npos) << "must fail before meshing:\n" << r.out;
-  const CmdResult m = run("mesh from-surface '" + (d / "absent.off").string() + "' -o '" + (d / "x.mesh").string() + "'", d);
+  const CmdResult m =
+      run("mesh from-surface '" + (d / "absent.off").string() + "' -o '" + (d / "x.mesh").string() + "'", d);
   EXPECT_EQ(m.code, 1) << m.out;
   EXPECT_NE(m.out.find("absent.off"), std::string::npos) << m.out;
 }
@@ -115,9 +117,8 @@ TEST(CmdMesh, EllipsoidWritesReadableMeshesAndDelaunayRepeatsBitwise) {
   const TetSurface s = extract_surface(m);  // checks the written boundary triangles too
   EXPECT_EQ(check_closed_oriented_manifold(s.surface), "");
 
-  const CmdResult rv = run("mesh ellipsoid --axes 1,0.8,0.6 --size 0.15 --graded --core-size 0.3 -o '" +
-                         (d / "g.vtu").string() + "'",
-                     d);
+  const CmdResult rv = run(
+      "mesh ellipsoid --axes 1,0.8,0.6 --size 0.15 --graded --core-size 0.3 -o '" + (d / "g.vtu").string() + "'", d);
   ASSERT_EQ(rv.code, 0) << rv.out;
   const TetMesh g = load_tet_mesh((d / "g.vtu").string());
   EXPECT_GT(g.num_tets(), 0);
@@ -143,7 +144,8 @@ TEST(CmdMesh, FromSurfaceSelfIntersectingFerretIsDataError) {
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("intersects itself"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("PLC Error:  A segment"), r.out.rfind("PLC Error:  A segment"))
-      << "gmsh's own printout must be captured, only our message quotes it:\n" << r.out;
+      << "gmsh's own printout must be captured, only our message quotes it:\n"
+      << r.out;
   EXPECT_FALSE(fs::exists(d / "f.mesh"));
 }
 

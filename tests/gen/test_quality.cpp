@@ -108,9 +108,8 @@ TEST(MeshQuality, SummaryOfRegularSliverAndCorner) {
   EXPECT_NEAR(q.max_radius_ratio, 1.0, 1e-12);
   EXPECT_NEAR(q.mean_radius_ratio, (1.0 + qs.radius_ratio + (std::sqrt(3.0) - 1)) / 3.0, 1e-12);
   EXPECT_NEAR(q.max_min_dihedral_deg, 70.528779, 1e-5);
-  EXPECT_NEAR(q.mean_dihedral_deg, (std::acos(1.0 / 3) + std::acos(1 / std::sqrt(3.0))) * kDeg / 3 +
-                                       qs.min_dihedral_deg / 3,
-              1e-10);
+  EXPECT_NEAR(q.mean_dihedral_deg,
+              (std::acos(1.0 / 3) + std::acos(1 / std::sqrt(3.0))) * kDeg / 3 + qs.min_dihedral_deg / 3, 1e-10);
   // Radius ratio bins: sliver 0.015 -> 0, corner 0.732 -> 7, regular 1.0 -> 9 (last bin closed).
   const std::array<size64_t, 10> rr{1, 0, 0, 0, 0, 0, 0, 1, 0, 1};
   EXPECT_EQ(q.radius_ratio_hist, rr);

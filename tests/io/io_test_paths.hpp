@@ -16,6 +16,6 @@ inline std::string io_shared_file(const std::string& name) { return shared_file(
 #define CF_IO_REQUIRE_SHARED(var, name)                                                        \
   const std::string var = ::cf::test::io_shared_file(name);                                    \
   if (var.empty()) {                                                                           \
-    GTEST_SKIP() << "../shared/data/" << (name)                                                 \
+    GTEST_SKIP() << "../shared/data/" << (name)                                                \
                  << " is absent (set CORTEXFOLD_SHARED_DIR to the shared folder to run this)"; \
   }

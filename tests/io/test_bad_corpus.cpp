@@ -56,7 +56,8 @@ TEST(BadCorpus, EveryFileIsListedAndTheCorpusIsLarge) {
   EXPECT_GE(entries.size(), 40u);
   // Every format is covered.
   for (const char* ext : {".mesh", ".msh", ".vtu", ".off", ".stl", ".ply", ".gii"}) {
-    EXPECT_TRUE(std::any_of(listed.begin(), listed.end(), [&](const std::string& n) { return n.ends_with(ext); })) << ext;
+    EXPECT_TRUE(std::any_of(listed.begin(), listed.end(), [&](const std::string& n) { return n.ends_with(ext); }))
+        << ext;
   }
 }
 

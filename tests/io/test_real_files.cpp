@@ -18,8 +18,9 @@ namespace {
 real_t min_tet_volume(const TetMesh& m) {
   real_t vmin = INFINITY;
   for (index_t t = 0; t < m.num_tets(); ++t) {
-    vmin = std::min(vmin, signed_tet_volume(m.nodes.row(m.tets(t, 0)).transpose(), m.nodes.row(m.tets(t, 1)).transpose(),
-                                            m.nodes.row(m.tets(t, 2)).transpose(), m.nodes.row(m.tets(t, 3)).transpose()));
+    vmin =
+        std::min(vmin, signed_tet_volume(m.nodes.row(m.tets(t, 0)).transpose(), m.nodes.row(m.tets(t, 1)).transpose(),
+                                         m.nodes.row(m.tets(t, 2)).transpose(), m.nodes.row(m.tets(t, 3)).transpose()));
   }
   return vmin;
 }
@@ -67,8 +68,9 @@ TEST(RealFiles, Sphere5CrlfLoadsAndItsSliverPassesTheDefaultThreshold) {
   real_t mean = 0;
   std::vector<real_t> v(static_cast<std::size_t>(m.num_tets()));
   for (index_t t = 0; t < m.num_tets(); ++t) {
-    v[static_cast<std::size_t>(t)] = signed_tet_volume(m.nodes.row(m.tets(t, 0)).transpose(), m.nodes.row(m.tets(t, 1)).transpose(),
-                                                       m.nodes.row(m.tets(t, 2)).transpose(), m.nodes.row(m.tets(t, 3)).transpose());
+    v[static_cast<std::size_t>(t)] =
+        signed_tet_volume(m.nodes.row(m.tets(t, 0)).transpose(), m.nodes.row(m.tets(t, 1)).transpose(),
+                          m.nodes.row(m.tets(t, 2)).transpose(), m.nodes.row(m.tets(t, 3)).transpose());
     mean += v[static_cast<std::size_t>(t)];
   }
   mean /= m.num_tets();

@@ -111,7 +111,8 @@ std::vector<double> vtu_array(const std::string& path, const std::string& sectio
     const std::string bytes = io_detail::base64_decode(compact.substr(12), path, 0);
     const bool is_int = *da->attr("type") == "Int32";
     for (std::size_t k = 0; k < bytes.size() / (is_int ? 4 : 8); ++k)
-      v.push_back(io_detail::scalar_as_double(bytes.data(), k, is_int ? io_detail::Scalar::I32 : io_detail::Scalar::F64, false));
+      v.push_back(io_detail::scalar_as_double(bytes.data(), k, is_int ? io_detail::Scalar::I32 : io_detail::Scalar::F64,
+                                              false));
     return v;
   }
   return {};
@@ -239,18 +240,25 @@ TEST(RoundTrip, GiftiOutputIsReadByNibabel) {
   write_gifti_textures({t}, (dir / "t.shape.gii").string());
   // nibabel prints: #V #F, vertex 0, face 0, dtype; and the texture values.
   const std::string out = (dir / "nib.txt").string();
-  const std::string cmd = std::string(py) + " -c \"import nibabel as nib, sys\n"
+  const std::string cmd = std::string(py) +
+                          " -c \"import nibabel as nib, sys\n"
                           "for f in ['s64.surf.gii','s32.surf.gii']:\n"
-                          "  g=nib.load('" + dir.string() + "/'+f); p,t=g.agg_data(('pointset','triangle'))\n"
+                          "  g=nib.load('" +
+                          dir.string() +
+                          "/'+f); p,t=g.agg_data(('pointset','triangle'))\n"
                           "  print(p.shape[0], t.shape[0], repr(float(p[1][0])), list(t[0]), p.dtype, t.dtype)\n"
-                          "g=nib.load('" + dir.string() + "/t.shape.gii'); d=g.darrays[0]\n"
-                          "print(d.meta['Name'], list(map(float, d.data)))\n\" > " + out + " 2>&1";
+                          "g=nib.load('" +
+                          dir.string() +
+                          "/t.shape.gii'); d=g.darrays[0]\n"
+                          "print(d.meta['Name'], list(map(float, d.data)))\n\" > " +
+                          out + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << io_detail::read_whole_file(out);
   char v1[40];
   std::snprintf(v1, sizeof v1, "%.17g", s.V(1, 0));
   char v1f[40];
   std::snprintf(v1f, sizeof v1f, "%.17g", static_cast<double>(static_cast<float>(s.V(1, 0))));
-  const std::string f0 = "[" + std::to_string(s.F(0, 0)) + ", " + std::to_string(s.F(0, 1)) + ", " + std::to_string(s.F(0, 2)) + "]";
+  const std::string f0 =
+      "[" + std::to_string(s.F(0, 0)) + ", " + std::to_string(s.F(0, 1)) + ", " + std::to_string(s.F(0, 2)) + "]";
   std::istringstream got(io_detail::read_whole_file(out));
   std::string l1, l2, l3;
   std::getline(got, l1);

@@ -48,7 +48,9 @@ inline void add_boundary(SolverMesh& m, const Vec3& interior_normal = Vec3(0, 0,
     const index_t a = m.surf_to_node[m.surf_faces[3 * f]], b = m.surf_to_node[m.surf_faces[3 * f + 1]],
                   c = m.surf_to_node[m.surf_faces[3 * f + 2]];
     const Vec3 n = (X(b) - X(a)).cross(X(c) - X(a));  // |n| = 2 area: area weighting
-    nrm[a] += n; nrm[b] += n; nrm[c] += n;
+    nrm[a] += n;
+    nrm[b] += n;
+    nrm[c] += n;
   }
   m.node_normal.assign(3 * static_cast<size_t>(nn), 0.0);
   for (index_t i = 0; i < nn; ++i) {

@@ -82,7 +82,7 @@ double min_gap(bool contact, int threads, int steps, std::vector<double>* final_
     s.step(1);
     for (int j = 0; j <= 4; ++j)
       for (int i = 0; i <= 4; ++i) {
-        const size_t top = static_cast<size_t>((1 * 5 + j) * 5 + i);  // lower slab, k = 1
+        const size_t top = static_cast<size_t>((1 * 5 + j) * 5 + i);         // lower slab, k = 1
         const size_t bot = half + static_cast<size_t>((0 * 5 + j) * 5 + i);  // upper slab, k = 0
         gap = std::min(gap, s.x()[3 * bot + 2] - s.x()[3 * top + 2]);
       }
@@ -141,7 +141,8 @@ TEST(Contact, RestPairsWithinContactDistanceAreExcluded) {
   for (size_t e = 0; e < 2; ++e) {
     auto X = [&](index_t n) { return Vec3(m.x0[3 * n], m.x0[3 * n + 1], m.x0[3 * n + 2]); };
     const index_t* t = &m.tets[4 * e];
-    if ((X(t[1]) - X(t[0])).dot((X(t[2]) - X(t[0])).cross(X(t[3]) - X(t[0]))) < 0) std::swap(m.tets[4 * e + 2], m.tets[4 * e + 3]);
+    if ((X(t[1]) - X(t[0])).dot((X(t[2]) - X(t[0])).cross(X(t[3]) - X(t[0]))) < 0)
+      std::swap(m.tets[4 * e + 2], m.tets[4 * e + 3]);
   }
   m.depth.assign(5, 0.0);
   m.gr.assign(5, 1.0);

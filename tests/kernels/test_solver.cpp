@@ -83,7 +83,9 @@ TEST(Solver, ForcesAreMinusEnergyGradientSingleTet) {
   EXPECT_EQ(s.stats().degenerate, 0);
   // inverted: node 3 pushed through the opposite face
   auto x = m.x0;
-  x[9] = 0.4; x[10] = 0.3; x[11] = -0.25;
+  x[9] = 0.4;
+  x[10] = 0.3;
+  x[11] = -0.25;
   s.set_state(x, std::vector<real_t>(12, 0.0), 0, 0);
   EXPECT_EQ(s.stats().inverted, 1);
   expect_forces_are_energy_gradient(s, x, 1e-7);
@@ -102,7 +104,9 @@ TEST(Solver, ForcesAreMinusEnergyGradientBoxBothBranches) {
   expect_forces_are_energy_gradient(s, x, 1e-7);
   EXPECT_EQ(s.stats().degenerate, 0);
   auto xi = x;
-  xi[0] += 0.75; xi[1] += 0.75; xi[2] += 0.75;  // node 0 past the cell's far corner: inverted
+  xi[0] += 0.75;
+  xi[1] += 0.75;
+  xi[2] += 0.75;  // node 0 past the cell's far corner: inverted
   s.set_state(xi, std::vector<real_t>(xi.size(), 0.0), 0, 0);
   EXPECT_GT(s.stats().inverted, 0);
   expect_forces_are_energy_gradient(s, xi, 1e-7);
@@ -230,7 +234,9 @@ SolverParams growing_params(ScatterVariant v) {
 TEST(Solver, ScatterVariantsEqualSerialAssembly) {
   const auto m = graded_box();
   auto x = perturbed(m.x0, 0.03, 21);
-  x[0] += 0.2; x[1] += 0.2; x[2] += 0.2;  // a few inverted tets at the corner
+  x[0] += 0.2;
+  x[1] += 0.2;
+  x[2] += 0.2;  // a few inverted tets at the corner
   const std::vector<real_t> v(x.size(), 0.0);
   GrowthSolver ref(m, growing_params(ScatterVariant::Serial));
   ref.set_state(x, v, 0.3, 0);

@@ -247,7 +247,9 @@ TEST_P(RealMesh, LoadsWithKnownCountsAndSurfaceEnclosesTetVolume) {
   std::set<std::array<index_t, 3>> tri_before;
   for (index_t t = 0; t < s.surface.num_faces(); ++t) {
     std::array<index_t, 3> k;
-    for (int c = 0; c < 3; ++c) k[static_cast<size_t>(c)] = m.node_input_id[static_cast<size_t>(s.surf_to_node[static_cast<size_t>(s.surface.F(t, c))].v)];
+    for (int c = 0; c < 3; ++c)
+      k[static_cast<size_t>(c)] =
+          m.node_input_id[static_cast<size_t>(s.surf_to_node[static_cast<size_t>(s.surface.F(t, c))].v)];
     std::rotate(k.begin(), std::min_element(k.begin(), k.end()), k.end());
     tri_before.insert(k);
   }
@@ -258,7 +260,9 @@ TEST_P(RealMesh, LoadsWithKnownCountsAndSurfaceEnclosesTetVolume) {
   std::set<std::array<index_t, 3>> tri_after;
   for (index_t t = 0; t < s2.surface.num_faces(); ++t) {
     std::array<index_t, 3> k;
-    for (int c = 0; c < 3; ++c) k[static_cast<size_t>(c)] = m.node_input_id[static_cast<size_t>(s2.surf_to_node[static_cast<size_t>(s2.surface.F(t, c))].v)];
+    for (int c = 0; c < 3; ++c)
+      k[static_cast<size_t>(c)] =
+          m.node_input_id[static_cast<size_t>(s2.surf_to_node[static_cast<size_t>(s2.surface.F(t, c))].v)];
     std::rotate(k.begin(), std::min_element(k.begin(), k.end()), k.end());  // same orientation
     tri_after.insert(k);
   }
@@ -268,8 +272,10 @@ TEST_P(RealMesh, LoadsWithKnownCountsAndSurfaceEnclosesTetVolume) {
 INSTANTIATE_TEST_SUITE_P(SharedData, RealMesh,
                          ::testing::Values(RealMeshFacts{"dhcp_fetal_brain.mesh", 4204, 20204, 1431, 2858, 447786.0},
                                            RealMeshFacts{"sphere5.mesh", 6761, 35497, 2084, 4164, 2604.8}),
-                         [](const auto& p) { std::string n = p.param.file;
-                           return n.substr(0, n.find('.')); });
+                         [](const auto& p) {
+                           std::string n = p.param.file;
+                           return n.substr(0, n.find('.'));
+                         });
 
 }  // namespace
 }  // namespace cf

@@ -1,5 +1,7 @@
 // cf::h5::File: dataset/attribute round trips, storage layout, atomic commit, refusal of
 // incomplete files, and write failures (missing folder, file-size limit in a child process).
+#include "host/output/h5file.hpp"
+
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -17,7 +19,6 @@
 #include <vector>
 
 #include "host/core/error.hpp"
-#include "host/output/h5file.hpp"
 #include "testutil.hpp"
 
 namespace fs = std::filesystem;
@@ -68,8 +69,14 @@ TEST(H5File, RoundTripsEveryNumericTypeBitExactly) {
   auto dir = cf::test::scratch_dir("h5_roundtrip");
   const fs::path p = dir / "types.h5";
   const double inf = std::numeric_limits<double>::infinity();
-  const std::vector<double> dbl = {0.0, -0.0, 1.0 / 3.0, -inf, inf, std::numeric_limits<double>::quiet_NaN(),
-                                   std::numeric_limits<double>::denorm_min(), std::numeric_limits<double>::max()};
+  const std::vector<double> dbl = {0.0,
+                                   -0.0,
+                                   1.0 / 3.0,
+                                   -inf,
+                                   inf,
+                                   std::numeric_limits<double>::quiet_NaN(),
+                                   std::numeric_limits<double>::denorm_min(),
+                                   std::numeric_limits<double>::max()};
   const std::vector<std::int32_t> i32 = {std::numeric_limits<std::int32_t>::min(), -1, 0, 1,
                                          std::numeric_limits<std::int32_t>::max(), 7};
   const std::vector<std::int64_t> i64 = {std::numeric_limits<std::int64_t>::min(), 0,
@@ -123,8 +130,8 @@ TEST(H5File, ChunksAndCompressesOnlyArraysAbove64KiB) {
   const fs::path p = dir / "layout.h5";
   {
     File f = File::create(p);
-    f.write("/at_limit", std::vector<double>(8192, 1.0), {8192});        // exactly 64 KiB
-    f.write("/above", std::vector<double>(8193 * 3, 1.0), {8193, 3});    // > 64 KiB
+    f.write("/at_limit", std::vector<double>(8192, 1.0), {8192});      // exactly 64 KiB
+    f.write("/above", std::vector<double>(8193 * 3, 1.0), {8193, 3});  // > 64 KiB
     f.write("/big3d", std::vector<std::uint8_t>(300 * 300 * 3, 7), {300, 300, 3});
     f.commit();
   }
@@ -209,7 +216,7 @@ TEST(H5File, AttributesRoundTripAndAreReplaced) {
   EXPECT_FALSE(r.has_attr("/g/data", "nope"));
   EXPECT_FALSE(r.has_attr("/missing", "units"));
   EXPECT_THROW(r.attr_double("/g/data", "nope"), cf::DataError);
-  EXPECT_THROW(r.attr_int("/", "pi"), cf::DataError);       // float is not an integer
+  EXPECT_THROW(r.attr_int("/", "pi"), cf::DataError);  // float is not an integer
   EXPECT_THROW(r.attr_string("/", "pi"), cf::DataError);
   EXPECT_THROW(r.attr_double("/", "count"), cf::DataError);  // int64 does not fit a double exactly
   try {
@@ -263,7 +270,11 @@ TEST(H5File, OverwritesSameShapeAndReplacesOtherShapes) {
 TEST(H5File, ReadingMissingDatasetNamesFileAndPath) {
   auto dir = cf::test::scratch_dir("h5_missing");
   const fs::path p = dir / "m.h5";
-  { File f = File::create(p); f.write("/present", std::vector<double>{1}, {1}); f.commit(); }
+  {
+    File f = File::create(p);
+    f.write("/present", std::vector<double>{1}, {1});
+    f.commit();
+  }
   File r = File::open_read(p);
   try {
     r.read_double("/mesh/nodes");

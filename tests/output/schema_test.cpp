@@ -1,5 +1,7 @@
 // Schema writers/readers: provenance, config, mesh group (bit-exact round trip on a hand-made
 // mesh), snapshots.
+#include "host/output/schema.hpp"
+
 #include <unistd.h>
 
 #include <cmath>
@@ -13,7 +15,6 @@
 #include "cortexfold/version.hpp"
 #include "host/core/error.hpp"
 #include "host/io/mesh_io.hpp"
-#include "host/output/schema.hpp"
 #include "testutil.hpp"
 
 namespace fs = std::filesystem;
@@ -33,10 +34,10 @@ bool bit_equal(const M& a, const M& b) {
 TetMesh bipyramid() {
   TetMesh m;
   m.nodes.resize(5, 3);
-  m.nodes << 0.0, -0.0, 1.0 / 3.0,                    //
-      1.0 + std::ldexp(1.0, -52), 0.0, 1e-300,        //
+  m.nodes << 0.0, -0.0, 1.0 / 3.0,                          //
+      1.0 + std::ldexp(1.0, -52), 0.0, 1e-300,              //
       0.1, 0.7, std::numeric_limits<double>::denorm_min(),  //
-      0.2, 0.3, 1.0,                                  //
+      0.2, 0.3, 1.0,                                        //
       0.2, 0.3, -1.0;
   m.tets.resize(2, 4);
   m.tets << 0, 1, 2, 3,  //
@@ -346,7 +347,6 @@ TEST(H5Schema, RealBrainMeshGroupRoundTrips) {
   // Snapshot surface rows are the volume nodes listed in /mesh/surface/nodes.
   h5::SnapshotRecord snap = h5::read_snapshot(r, 0);
   for (std::size_t k = 0; k < ss.surf_to_node.size(); ++k) {
-    ASSERT_EQ(snap.surface_positions.row(static_cast<Eigen::Index>(k)),
-              back.mesh.nodes.row(ss.surf_to_node[k].v)) << k;
+    ASSERT_EQ(snap.surface_positions.row(static_cast<Eigen::Index>(k)), back.mesh.nodes.row(ss.surf_to_node[k].v)) << k;
   }
 }

@@ -32,8 +32,8 @@ fs::path h5check_script() {
 // Runs h5check.py MODE FILE [extra]; returns its exit code, output in *out.
 int run_h5check(const std::string& mode, const fs::path& file, const std::string& extra, std::string* out) {
   const fs::path log = file.parent_path() / ("h5check-" + mode + ".log");
-  const std::string cmd = std::string(kPython) + " '" + h5check_script().string() + "' " + mode + " '" +
-                          file.string() + "' " + extra + " > '" + log.string() + "' 2>&1";
+  const std::string cmd = std::string(kPython) + " '" + h5check_script().string() + "' " + mode + " '" + file.string() +
+                          "' " + extra + " > '" + log.string() + "' 2>&1";
   int status = std::system(cmd.c_str());
   std::ifstream in(log);
   std::stringstream ss;
@@ -215,8 +215,8 @@ TEST(Xdmf, ParaViewReadsTheTimeSeriesWhenInstalled) {
           "    print('t=%.17g %s' % (t, ' '.join(out)))\n";
   });
   const fs::path log = fx.h5.parent_path() / "pvbatch.log";
-  const std::string cmd = pvbatch.string() + " '" + script.string() + "' '" + fs::absolute(fx.xdmf).string() +
-                          "' > '" + log.string() + "' 2>&1";
+  const std::string cmd = pvbatch.string() + " '" + script.string() + "' '" + fs::absolute(fx.xdmf).string() + "' > '" +
+                          log.string() + "' 2>&1";
   int status = std::system(cmd.c_str());
   std::ifstream in(log);
   std::stringstream ss;

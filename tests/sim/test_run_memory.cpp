@@ -54,7 +54,8 @@ TEST(RunMemory, EstimateMatchesTheContainersOfARun) {
   SimSetupInfo info;
   const SolverMesh sm = build_solver_mesh(mesh, surf, resolved, &info);
   const Simulation sim(mesh, surf, cfg);
-  const index_t N = mesh.num_nodes(), T = mesh.num_tets(), S = surf.surface.num_vertices(), F = surf.surface.num_faces();
+  const index_t N = mesh.num_nodes(), T = mesh.num_tets(), S = surf.surface.num_vertices(),
+                F = surf.surface.num_faces();
   const std::size_t snaps = 4;
   const RunMemoryEstimate est = estimate_run_memory(N, T, S, F, snaps, false);
 
@@ -182,7 +183,8 @@ TEST(RunMemory, RunOverTheLimitIsRefusedBeforeAllocating) {
 
   // Headroom: the perturbed mesh copy and extract_surface's face list (28 bytes per tet face)
   // fit; the rest of the run (another mesh copy, the SolverMesh, the solver) does not.
-  const size64_t before_check = 2 * (28 * spec.mesh.num_nodes() + 24 * spec.mesh.num_tets()) + 112 * spec.mesh.num_tets();
+  const size64_t before_check =
+      2 * (28 * spec.mesh.num_nodes() + 24 * spec.mesh.num_tets()) + 112 * spec.mesh.num_tets();
   const size64_t headroom = before_check + (size64_t{40} << 20);
   ASSERT_LT(headroom, est.total() - (28 * spec.mesh.num_nodes() + 24 * spec.mesh.num_tets()));
   mallopt(M_ARENA_MAX, 1);  // no per-thread malloc arenas (64 MB address-space reservations each)

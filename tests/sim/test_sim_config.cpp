@@ -9,9 +9,10 @@ namespace {
 
 TEST(SimConfig, TomlSetsParametersIncludingTallinenSchedule) {
   SimConfig c;
-  apply_toml_text("[growth]\nalpha1 = 1.85\nH0 = 0.084\nH1 = -0.042\nmode = \"tangential\"\n[solver]\nscatter = \"element\"\n"
-                  "block_size = 512\n[core]\nenabled = false\n",
-                  "run.toml", c);
+  apply_toml_text(
+      "[growth]\nalpha1 = 1.85\nH0 = 0.084\nH1 = -0.042\nmode = \"tangential\"\n[solver]\nscatter = \"element\"\n"
+      "block_size = 512\n[core]\nenabled = false\n",
+      "run.toml", c);
   EXPECT_DOUBLE_EQ(c.solver.growth.alpha(1.0), 1.85);
   EXPECT_DOUBLE_EQ(c.solver.growth.H(1.0), 0.042);
   EXPECT_EQ(c.solver.scatter, ScatterVariant::ElementColoured);

@@ -112,8 +112,10 @@ TEST(Simulation, RealBrainMeshRunsFiniteAndDeterministic) {
     const auto& x = sim.solver().x();
     for (double v : x) ASSERT_TRUE(std::isfinite(v));
     EXPECT_TRUE(std::isfinite(sim.elastic_energy()));
-    if (threads == 1) x1 = x;
-    else EXPECT_EQ(std::memcmp(x1.data(), x.data(), x.size() * sizeof(double)), 0);
+    if (threads == 1)
+      x1 = x;
+    else
+      EXPECT_EQ(std::memcmp(x1.data(), x.data(), x.size() * sizeof(double)), 0);
     EXPECT_TRUE(sim.setup_info().a_estimated);
     EXPECT_NEAR(sim.dt(), 0.05 * sim.setup_info().a * std::sqrt(0.01 / 5), 1e-15);
     EXPECT_NEAR(sim.time(), 40 * sim.dt(), 1e-13);

@@ -20,8 +20,8 @@ void report(const char* name, const SurfaceAnalysis& a) {
   for (index_t c : a.selection.nodal_count) std::cout << ' ' << c;
   std::cout << ", selection (x, y, z) = (u" << a.selection.index[0] << ", u" << a.selection.index[1] << ", u"
             << a.selection.index[2] << "), corr " << a.selection.corr[0] << ' ' << a.selection.corr[1] << ' '
-            << a.selection.corr[2] << ", flipped " << a.quality.flipped << ", degree " << a.quality.degree
-            << ", GI " << a.shape.gyrification_index << "\n";
+            << a.selection.corr[2] << ", flipped " << a.quality.flipped << ", degree " << a.quality.degree << ", GI "
+            << a.shape.gyrification_index << "\n";
 }
 }  // namespace
 
@@ -54,8 +54,8 @@ TEST(RealSurfaces, FerretAgainstAreaPreservingStretch) {
   const CompareResult r = compare_surfaces(s, d);
   report("ferret", r.a);
   report("ferret stretched", r.b);
-  std::cout << "r(A->B) = " << r.r_ab.r << " (area " << r.r_ab_weighted.r << "), r(B->A) = " << r.r_ba.r
-            << " (area " << r.r_ba_weighted.r << ")\n";
+  std::cout << "r(A->B) = " << r.r_ab.r << " (area " << r.r_ab_weighted.r << "), r(B->A) = " << r.r_ba.r << " (area "
+            << r.r_ba_weighted.r << ")\n";
   ASSERT_EQ(r.status, "OK");
   EXPECT_GT(r.r_ab.r, 0.9);
   EXPECT_GT(r.r_ba.r, 0.9);

@@ -74,7 +74,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 struct WrinkleSetup {
-  double H = 1.0;                  ///< cortex thickness, the length unit
+  double H = 1.0;  ///< cortex thickness, the length unit
   double mu_gray = 1.0, mu_white = 0.1;
   double h = 0.25;                 ///< element size in x, y and in the fine z layers (H / 4)
   double length_in_lambda = 6.25;  ///< L / lambda_issue
@@ -84,14 +84,14 @@ struct WrinkleSetup {
   double thickness = 9.4;          ///< minimum D (H); the layer stack stops at the first >= D
   double imperfection = 0.01;      ///< rms (H) of the flat-spectrum rest-z offset of surface nodes
   unsigned seed = 20261213;
-  double alpha_rate = 0.005;       ///< alpha1 (per time unit)
-  double alpha_max = 0.4;          ///< give up (the test fails) if no wrinkles by this alpha
+  double alpha_rate = 0.005;  ///< alpha1 (per time unit)
+  double alpha_max = 0.4;     ///< give up (the test fails) if no wrinkles by this alpha
   double rho = 0.01;
-  double gamma = 0.01;             ///< damping coefficient (force -gamma Vn0 v)
-  double dt_over_cfl = 0.4;        ///< dt = this x stable_step().dt_cfl
-  int check_every = 50;            ///< steps between amplitude checks
-  double stop_rms = 0.1;           ///< stop when the rms surface height (H) reaches this
-  double onset_rms = 0.03;         ///< "onset": rms first >= this (3 x the seed's rms)
+  double gamma = 0.01;       ///< damping coefficient (force -gamma Vn0 v)
+  double dt_over_cfl = 0.4;  ///< dt = this x stable_step().dt_cfl
+  int check_every = 50;      ///< steps between amplitude checks
+  double stop_rms = 0.1;     ///< stop when the rms surface height (H) reaches this
+  double onset_rms = 0.03;   ///< "onset": rms first >= this (3 x the seed's rms)
 };
 
 /// lambda = 2 pi H (mu_c / (3 mu_s))^(1/3) (issue #3, incompressible moduli).
@@ -121,7 +121,10 @@ Slab make_slab(const WrinkleSetup& s) {
   std::vector<double> t;
   double depth = 0;
   const int nfine = static_cast<int>(std::lround(s.fine_depth / s.h));
-  for (int k = 0; k < nfine; ++k) { t.push_back(s.h); depth += s.h; }
+  for (int k = 0; k < nfine; ++k) {
+    t.push_back(s.h);
+    depth += s.h;
+  }
   double th = s.h;
   while (depth < s.thickness - 1e-12) {
     th = std::min(th * s.grade, s.max_layer);
@@ -210,15 +213,15 @@ void project_constraints(const Slab& sl, const std::vector<real_t>& m, std::vect
 }
 
 struct SurfaceSpectrum {
-  double rms = 0;     ///< rms surface height about its mean (H)
+  double rms = 0;  ///< rms surface height about its mean (H)
   /// Dominant wavelength 2 L / n_mean, n_mean = sum n A_n^2 / sum A_n^2 over the search band
   /// (the power-weighted mean wavenumber: at this early stage the wrinkles are a band of
   /// near-equal modes around the peak, whose arg max alone jumps between neighbours).
   double lambda = 0;
-  double lambda_peak = 0;  ///< 2 L / n_peak (arg max of A_n^2 in the band)
-  int n_peak = 0;          ///< half-wavelengths in L of the largest coefficient
-  double band_share = 0;   ///< sum over the band / sum over all n >= 1 of A_n^2
-  std::vector<double> X, height;     ///< #nx+1 samples: reference x, height about the mean
+  double lambda_peak = 0;         ///< 2 L / n_peak (arg max of A_n^2 in the band)
+  int n_peak = 0;                 ///< half-wavelengths in L of the largest coefficient
+  double band_share = 0;          ///< sum over the band / sum over all n >= 1 of A_n^2
+  std::vector<double> X, height;  ///< #nx+1 samples: reference x, height about the mean
 };
 
 /// Spectrum of the growing face (j = 0 nodes). With `with_spectrum` false only rms is filled.
@@ -299,7 +302,10 @@ WrinkleResult run_wrinkle(const WrinkleSetup& s) {
   const auto steps_max = static_cast<std::int64_t>(std::ceil(s.alpha_max / s.alpha_rate / solver.dt()));
   std::vector<real_t> x, v;
   while (solver.step_count() < steps_max) {
-    if (solver.step(1) != 1) { res.blew_up = true; break; }
+    if (solver.step(1) != 1) {
+      res.blew_up = true;
+      break;
+    }
     res.max_inverted = std::max(res.max_inverted, solver.stats().inverted);
     x = solver.x();
     v = solver.v();
@@ -308,7 +314,10 @@ WrinkleResult run_wrinkle(const WrinkleSetup& s) {
     if (solver.step_count() % s.check_every != 0) continue;
     const double rms = surface_spectrum(sl, solver.x(), lam, false).rms;
     if (res.alpha_onset == 0 && rms >= s.onset_rms) res.alpha_onset = p.growth.alpha(solver.time());
-    if (rms >= s.stop_rms) { res.wrinkled = true; break; }
+    if (rms >= s.stop_rms) {
+      res.wrinkled = true;
+      break;
+    }
   }
   res.steps = solver.step_count();
   res.alpha_end = p.growth.alpha(solver.time());

@@ -62,10 +62,11 @@ TEST(GrowthRunSlow, DefaultStudyMeshFoldsByHalfTime) {
   Simulation sim(mesh, SimConfig{});
   const double gi0 = analysis::global_shape(sim.current_surface()).gyrification_index;
   const RunSummary r = run_to(sim, 0.5);
-  std::printf("RESULT study_mesh nodes=%d tets=%d a=%.4g dt=%.4g steps=%lld GI0=%.4f GI(0.5)=%.4f max_inverted=%d "
-              "mesh_s=%.1f wall_s=%.1f isa=%s\n",
-              mesh.num_nodes(), mesh.num_tets(), sim.setup_info().a, sim.dt(), static_cast<long long>(sim.step_count()),
-              gi0, r.gi, r.max_inverted, t_mesh, wall_since(t0), sim.solver().kernel_isa());
+  std::printf(
+      "RESULT study_mesh nodes=%d tets=%d a=%.4g dt=%.4g steps=%lld GI0=%.4f GI(0.5)=%.4f max_inverted=%d "
+      "mesh_s=%.1f wall_s=%.1f isa=%s\n",
+      mesh.num_nodes(), mesh.num_tets(), sim.setup_info().a, sim.dt(), static_cast<long long>(sim.step_count()), gi0,
+      r.gi, r.max_inverted, t_mesh, wall_since(t0), sim.solver().kernel_isa());
   EXPECT_LT(gi0, 1.01);  // a smooth ellipsoid
   EXPECT_GE(r.gi, 1.05);
   EXPECT_LT(r.max_inverted, mesh.num_tets() / 100);
@@ -80,10 +81,11 @@ void run_real_mesh(const std::string& path, const char* name) {
   const double gi0 = analysis::global_shape(sim.current_surface()).gyrification_index;
   const RunSummary r = run_to(sim, 1.0);
   const index_t inv_end = sim.inverted_count();
-  std::printf("RESULT %s nodes=%d tets=%d a=%.4g steps=%lld GI0=%.4f GI(1)=%.4f inverted_end=%d max_inverted=%d "
-              "max_speed=%.3g wall_s=%.1f\n",
-              name, mesh.num_nodes(), mesh.num_tets(), sim.setup_info().a, static_cast<long long>(sim.step_count()), gi0,
-              r.gi, inv_end, r.max_inverted, r.max_speed, wall_since(t0));
+  std::printf(
+      "RESULT %s nodes=%d tets=%d a=%.4g steps=%lld GI0=%.4f GI(1)=%.4f inverted_end=%d max_inverted=%d "
+      "max_speed=%.3g wall_s=%.1f\n",
+      name, mesh.num_nodes(), mesh.num_tets(), sim.setup_info().a, static_cast<long long>(sim.step_count()), gi0, r.gi,
+      inv_end, r.max_inverted, r.max_speed, wall_since(t0));
   // no NaN / runaway / inverted nodal volume: step() would have thrown
   EXPECT_GE(sim.time(), 1.0);
   // bounded element inversion: well below 1 % of the tets at any step
