@@ -71,7 +71,11 @@ target_compile_options(cortexfold_warnings INTERFACE -Wall -Wextra -Wshadow
                        $<$<BOOL:${CORTEXFOLD_WERROR}>:-Werror>
                        # GCC 12 reports -Wrestrict inside libstdc++'s std::string operator+ at -O3
                        # (GCC bug 105651, a false positive fixed in GCC 13).
-                       $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+                       $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
+                       # clang (TSan and fuzz builds) cannot vectorise the force kernel's loop,
+                       # whose corner gather GCC turns into vector loads; `omp simd` is a hint,
+                       # and the loop is correct unvectorised (and measured only with GCC).
+                       $<$<CXX_COMPILER_ID:Clang>:-Wno-pass-failed>)
 
 include(cmake/cortexfold_helpers.cmake)
 

@@ -62,8 +62,8 @@ using CentroidTree =
 // faces containing the vertex and those for which skip(s, face) is true. Lists sorted.
 template <class Skip>
 void faces_within_for_surf_verts(const std::vector<index_t>& surf_to_node, const std::vector<index_t>& faces,
-                                 const real_t* x, real_t radius, Skip skip, std::vector<index_t>& begin,
-                                 std::vector<index_t>& out) {
+                                 const real_t* x, real_t radius, Skip skip, index_t parallel_min,
+                                 std::vector<index_t>& begin, std::vector<index_t>& out) {
   const index_t ns = static_cast<index_t>(surf_to_node.size());
   const index_t nf = static_cast<index_t>(faces.size() / 3);
   std::vector<real_t> cent(3 * static_cast<size_t>(nf));
@@ -82,7 +82,7 @@ void faces_within_for_surf_verts(const std::vector<index_t>& surf_to_node, const
     CentroidTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
     tree.buildIndex();
     const real_t R = radius + rmax;
-#pragma omp parallel if (ns > 2048)
+#pragma omp parallel if (ns > parallel_min)
     {
       std::vector<std::pair<index_t, real_t>> found;
 #pragma omp for schedule(dynamic, 64)
@@ -146,7 +146,8 @@ void ContactState::init(std::vector<index_t> surf_to_node, std::vector<index_t> 
     // Excluded: within hc at rest AND the face contains a 1-ring neighbour of s.
     std::vector<index_t> cand_begin, cand;
     faces_within_for_surf_verts(
-        surf_to_node_, faces_, x0, hc_, [](index_t, index_t) { return false; }, cand_begin, cand);
+        surf_to_node_, faces_, x0, hc_, [](index_t, index_t) { return false; }, params_.parallel_min_surf_verts,
+        cand_begin, cand);
     std::vector<index_t> keep;
     for (index_t s = 0; s < ns; ++s) {
       const auto& r = ring[static_cast<size_t>(s)];
@@ -175,7 +176,7 @@ bool ContactState::needs_rebuild(const real_t* x) const {
   const real_t lim2 = lim * lim;
   const index_t ns = num_surf_verts();
   int need = 0;
-#pragma omp parallel for reduction(| : need) schedule(static) if (ns > 2048)
+#pragma omp parallel for reduction(| : need) schedule(static) if (ns > params_.parallel_min_surf_verts)
   for (index_t s = 0; s < ns; ++s) {
     const real_t* xp = x + 3 * static_cast<size_t>(surf_to_node_[static_cast<size_t>(s)]);
     const real_t* xr = &x_at_rebuild_[3 * static_cast<size_t>(s)];
@@ -202,8 +203,8 @@ void ContactState::mark_moved_for_surf_verts(const real_t* x, int* thread_flag) 
 
 void ContactState::rebuild_for_surf_verts(const real_t* x) {
   faces_within_for_surf_verts(
-      surf_to_node_, faces_, x, hs_, [this](index_t s, index_t f) { return is_excluded(s, f); }, pair_begin_,
-      pair_face_);
+      surf_to_node_, faces_, x, hs_, [this](index_t s, index_t f) { return is_excluded(s, f); },
+      params_.parallel_min_surf_verts, pair_begin_, pair_face_);
   const index_t ns = num_surf_verts();
   const size_t np = pair_face_.size();
   // Transposed list: for every surface vertex, the (pair, corner) slots in which it is a

@@ -42,6 +42,10 @@ struct ContactParams {
   bool exclude_rest_pairs = true;  ///< see header
   bool midplane = false;
   real_t y_mid = 0.0;  ///< midplane position (normalised units)
+  /// The list rebuild and the rebuild check open their own parallel region only above this
+  /// many surface vertices (below it, starting the threads costs more than the loop). Not a
+  /// model parameter: results do not depend on it (tests set 0 to run those loops threaded).
+  index_t parallel_min_surf_verts = 2048;
 };
 
 /// Closest point q = u a + v b + w c (u + v + w = 1, all >= 0) on triangle abc to p

@@ -65,10 +65,12 @@ SolverMesh two_slabs() {
 }
 
 // min over matching columns (i, j) of z(upper slab bottom) - z(lower slab top), over the run
-double min_gap(bool contact, int threads, int steps, std::vector<double>* final_x = nullptr) {
+double min_gap(bool contact, int threads, int steps, std::vector<double>* final_x = nullptr,
+               index_t parallel_min_surf_verts = 2048) {
   const auto m = two_slabs();
   auto p = test::test_params(0.25);
   p.contact.enabled = contact;
+  p.contact.parallel_min_surf_verts = parallel_min_surf_verts;
   p.min_tets_per_thread = 0;  // use every thread (determinism test)
   const int saved = omp_get_max_threads();
   omp_set_num_threads(threads);
@@ -108,6 +110,17 @@ TEST(Contact, ContactRunIsBitwiseIdenticalAt1And2And4Threads) {
   EXPECT_LT(min_gap(true, 1, 120, &x1), 0.2 * 0.25);  // in contact by then
   min_gap(true, 2, 120, &x2);
   min_gap(true, 4, 120, &x4);
+  EXPECT_EQ(std::memcmp(x1.data(), x2.data(), x1.size() * sizeof(double)), 0);
+  EXPECT_EQ(std::memcmp(x1.data(), x4.data(), x1.size() * sizeof(double)), 0);
+}
+
+// The same with the list rebuild and the rebuild check threaded too (they stay serial below
+// 2048 surface vertices, which these slabs are): also what the TSan stage checks for races.
+TEST(Contact, ThreadedListRebuildGivesTheSameBitsAt1And2And4Threads) {
+  std::vector<double> x1, x2, x4;
+  min_gap(true, 1, 120, &x1);
+  min_gap(true, 2, 120, &x2, 0);
+  min_gap(true, 4, 120, &x4, 0);
   EXPECT_EQ(std::memcmp(x1.data(), x2.data(), x1.size() * sizeof(double)), 0);
   EXPECT_EQ(std::memcmp(x1.data(), x4.data(), x1.size() * sizeof(double)), 0);
 }
