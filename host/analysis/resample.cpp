@@ -12,7 +12,9 @@
 
 namespace cf::analysis {
 
-namespace {
+// A named namespace, not an anonymous one: SphereResampler::Impl (declared in the header) holds
+// these types, and GCC's -Wsubobject-linkage rejects that in a unity build (ASan preset).
+namespace resample_detail {
 
 // nanoflann dataset adaptor over a row-major #Fs x 3 centroid matrix.
 struct CentroidCloud {
@@ -30,7 +32,9 @@ struct CentroidCloud {
 using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, CentroidCloud>, CentroidCloud,
                                                    3, std::uint32_t>;
 
-}  // namespace
+}  // namespace resample_detail
+using resample_detail::CentroidCloud;
+using resample_detail::KdTree;
 
 struct SphereResampler::Impl {
   const MatX3r& S;
