@@ -98,6 +98,18 @@ std::vector<std::string> split(const std::string& s) {
   return out;
 }
 
+/// Steps `s`, `chunk` steps at a time, until `seconds` of wall time have passed; returns the
+/// steps taken and the wall time in *wall.
+int step_for_seconds(cf::GrowthSolver& s, double seconds, int chunk, double* wall) {
+  int steps = 0;
+  const auto w0 = std::chrono::steady_clock::now();
+  do {
+    steps += s.step(chunk);
+    *wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  } while (*wall < seconds);
+  return steps;
+}
+
 }  // namespace
 
 /// --rounds R: one Simulation, R rounds; each round runs every thread count for `seconds` of
@@ -112,20 +124,14 @@ void interleaved_rounds(const cf::TetMesh& mesh, const cf::TetSurface& surf, con
   auto& s = sim.solver();
   s.step(3);
   std::vector<std::vector<double>> rate(threads.size()), ratio(threads.size());
-  std::vector<std::vector<double>> phase_ns(threads.size());  // best ns/tet-step of volumes, forces
   for (int r = 0; r < rounds; ++r) {
     std::vector<double> this_round(threads.size());
     for (size_t i = 0; i < threads.size(); ++i) {
       omp_set_num_threads(threads[i]);
       s.step(1);
       s.reset_phase_times();
-      int steps = 0;
-      const auto w0 = std::chrono::steady_clock::now();
       double wall = 0;
-      do {
-        steps += s.step(2);
-        wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-      } while (wall < seconds);
+      const int steps = step_for_seconds(s, seconds, 2, &wall);
       this_round[i] = T * steps / wall;
       rate[i].push_back(this_round[i]);
       const auto& pt = s.phase_times();
@@ -255,14 +261,9 @@ int main(int argc, char** argv) {
           auto& s = sim.solver();
           s.step(3);  // warm-up (first contact rebuilds, page faults)
           s.reset_phase_times();
-          int steps = 0;
           const double c0 = cpu_seconds();
-          const auto w0 = std::chrono::steady_clock::now();
           double wall = 0;
-          do {
-            steps += s.step(5);
-            wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-          } while (wall < seconds);
+          const int steps = step_for_seconds(s, seconds, 5, &wall);
           const double cpu = cpu_seconds() - c0;
           const auto& pt = s.phase_times();
           const double tot = pt.total() > 0 ? pt.total() : 1;
