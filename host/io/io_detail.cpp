@@ -13,6 +13,7 @@
 #include <fstream>
 #include <limits>
 #include <tuple>
+#include <type_traits>
 
 namespace cf::io_detail {
 
@@ -557,63 +558,55 @@ T load_scalar(const char* bytes, std::size_t i, bool big_endian) {
   std::memcpy(&v, b, sizeof(T));
   return v;
 }
+
+/// Calls f(T{}) with T the C++ type of `s`; a value-initialised result for an unknown tag.
+template <class F>
+auto visit_scalar_type(Scalar s, F&& f) {
+  switch (s) {
+    case Scalar::I8:
+      return f(std::int8_t{});
+    case Scalar::U8:
+      return f(std::uint8_t{});
+    case Scalar::I16:
+      return f(std::int16_t{});
+    case Scalar::U16:
+      return f(std::uint16_t{});
+    case Scalar::I32:
+      return f(std::int32_t{});
+    case Scalar::U32:
+      return f(std::uint32_t{});
+    case Scalar::I64:
+      return f(std::int64_t{});
+    case Scalar::U64:
+      return f(std::uint64_t{});
+    case Scalar::F32:
+      return f(float{});
+    case Scalar::F64:
+      return f(double{});
+  }
+  return decltype(f(std::int8_t{})){};
+}
 }  // namespace
 
 double scalar_as_double(const char* bytes, std::size_t i, Scalar s, bool be) {
-  switch (s) {
-    case Scalar::I8:
-      return load_scalar<std::int8_t>(bytes, i, be);
-    case Scalar::U8:
-      return load_scalar<std::uint8_t>(bytes, i, be);
-    case Scalar::I16:
-      return load_scalar<std::int16_t>(bytes, i, be);
-    case Scalar::U16:
-      return load_scalar<std::uint16_t>(bytes, i, be);
-    case Scalar::I32:
-      return load_scalar<std::int32_t>(bytes, i, be);
-    case Scalar::U32:
-      return load_scalar<std::uint32_t>(bytes, i, be);
-    case Scalar::I64:
-      return static_cast<double>(load_scalar<std::int64_t>(bytes, i, be));
-    case Scalar::U64:
-      return static_cast<double>(load_scalar<std::uint64_t>(bytes, i, be));
-    case Scalar::F32:
-      return load_scalar<float>(bytes, i, be);
-    case Scalar::F64:
-      return load_scalar<double>(bytes, i, be);
-  }
-  return 0.0;
+  return visit_scalar_type(s, [&](auto tag) { return static_cast<double>(load_scalar<decltype(tag)>(bytes, i, be)); });
 }
 
 long long scalar_as_int(const char* bytes, std::size_t i, Scalar s, bool be) {
-  switch (s) {
-    case Scalar::I8:
-      return load_scalar<std::int8_t>(bytes, i, be);
-    case Scalar::U8:
-      return load_scalar<std::uint8_t>(bytes, i, be);
-    case Scalar::I16:
-      return load_scalar<std::int16_t>(bytes, i, be);
-    case Scalar::U16:
-      return load_scalar<std::uint16_t>(bytes, i, be);
-    case Scalar::I32:
-      return load_scalar<std::int32_t>(bytes, i, be);
-    case Scalar::U32:
-      return load_scalar<std::uint32_t>(bytes, i, be);
-    case Scalar::I64:
-      return load_scalar<std::int64_t>(bytes, i, be);
-    case Scalar::U64: {
-      const std::uint64_t u = load_scalar<std::uint64_t>(bytes, i, be);
-      return u > static_cast<std::uint64_t>(std::numeric_limits<long long>::max()) ? -1 : static_cast<long long>(u);
-    }
-    case Scalar::F32:
-    case Scalar::F64: {
-      const double d = scalar_as_double(bytes, i, s, be);
+  return visit_scalar_type(s, [&](auto tag) -> long long {
+    using T = decltype(tag);
+    const T v = load_scalar<T>(bytes, i, be);
+    if constexpr (std::is_floating_point_v<T>) {
+      const double d = v;
       // Non-integral (or out of range) float used as an index: report as -1 (out of range).
       if (!(d >= -9.2e18 && d <= 9.2e18) || d != std::floor(d)) return -1;
       return static_cast<long long>(d);
+    } else if constexpr (std::is_same_v<T, std::uint64_t>) {
+      return v > static_cast<std::uint64_t>(std::numeric_limits<long long>::max()) ? -1 : static_cast<long long>(v);
+    } else {
+      return v;
     }
-  }
-  return 0;
+  });
 }
 
 }  // namespace cf::io_detail
