@@ -83,8 +83,9 @@ inline void forces_for_elem_batch(const ElemArrays& E, const real_t* x, const re
   const real_t K = s.K, e2 = s.eps * s.eps, mug = s.mu_gray, muw = s.mu_white, iso = s.iso;
 #pragma omp simd
   for (index_t k = 0; k < nb; ++k) {
-    // gather inside the simd loop: GCC loads the corners straight into vector lanes (measured
-    // 4 % faster than a scalar pre-pass into X, whose scalar stores the vector loads then wait on)
+    // gather inside the simd loop: GCC loads the corners straight into vector lanes instead of
+    // storing them into X with scalar stores and reloading them as vectors (part of the -4 %
+    // of docs/solver.md's knock-out table; the volume kernel measured no gain from it)
     real_t js = 0;
     for (int a = 0; a < 4; ++a) {
       const index_t n = tt[4 * k + a];
