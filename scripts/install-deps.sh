@@ -15,8 +15,8 @@ PKGS=(
   # sanitizer and fuzz stages of scripts/test.sh: clang with its sanitizer/libFuzzer runtimes,
   # and LLVM's OpenMP runtime with the Archer tool (libarcher.so) for ThreadSanitizer
   clang libclang-rt-14-dev libomp-14-dev
-  # format stage (scripts/check-format.sh)
-  clang-format
+  # format and tidy stages (scripts/check-format.sh, scripts/check-tidy.sh)
+  clang-format clang-tidy
   openmpi-bin libopenmpi-dev
   slurm-wlm munge
 )

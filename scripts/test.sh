@@ -4,6 +4,8 @@
 #   format   every C++ source is clang-formatted (scripts/check-format.sh; seconds);
 #   release  release build (scripts/setup.sh), every test: fast and slow labels, CLI scripts,
 #            benchmark smoke tests;
+#   tidy     clang-tidy's naming rules (.clang-tidy) on the sources the submission changed
+#            (scripts/check-tidy.sh; needs the release build's compile_commands.json);
 #   asan     AddressSanitizer + UndefinedBehaviorSanitizer build (preset asan: GCC, -O1, no
 #            benchmarks) and every fast-label test under it but four open findings listed in
 #            the asan test preset's description (CMakePresets.json). The slow label (long
@@ -16,13 +18,13 @@
 #   fuzz     libFuzzer: every reader's target (scripts/run-fuzz.sh) for
 #            CORTEXFOLD_FUZZ_SECONDS (default 20) s, two at a time; any crash fails.
 # Environment:
-#   CORTEXFOLD_SANITIZERS=0        only the format and release stages (quick local runs);
+#   CORTEXFOLD_SANITIZERS=0        only the format, release and tidy stages (quick local runs);
 #   CORTEXFOLD_STAGES="asan fuzz"  exactly these stages (dependencies are always installed).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export OMP_NUM_THREADS=2
-stages="${CORTEXFOLD_STAGES:-format release asan tsan fuzz}"
-if [ "${CORTEXFOLD_SANITIZERS:-1}" = 0 ]; then stages="format release"; fi
+stages="${CORTEXFOLD_STAGES:-format release tidy asan tsan fuzz}"
+if [ "${CORTEXFOLD_SANITIZERS:-1}" = 0 ]; then stages="format release tidy"; fi
 stage() { echo "=== $1 ($(date -u +%H:%M:%S))"; }
 has() { [[ " $stages " == *" $1 "* ]]; }
 t0=$(date +%s)
@@ -52,6 +54,14 @@ if has release; then
   lap "release tests" "$t"
 else
   bash scripts/install-deps.sh
+fi
+
+if has tidy; then
+  t=$(date +%s)
+  stage "tidy (naming rules on the changed sources)"
+  [ -f build/release/compile_commands.json ] || cmake --preset release >/dev/null
+  bash scripts/check-tidy.sh
+  lap "tidy" "$t"
 fi
 
 # A sanitizer stage: configure + build preset $1, then its test preset. $2: what it is, $3: its tests.
