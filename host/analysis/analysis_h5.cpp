@@ -2,59 +2,73 @@
 
 namespace cf::analysis {
 
-std::vector<double> to_vec(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
-
-std::vector<double> to_rowmajor(const Eigen::MatrixXd& m) {
-  std::vector<double> r(static_cast<size_t>(m.size()));
-  for (Eigen::Index i = 0; i < m.rows(); ++i)
-    for (Eigen::Index j = 0; j < m.cols(); ++j) r[static_cast<size_t>(i * m.cols() + j)] = m(i, j);
-  return r;
+h5::SurfaceAnalysisRecord surface_analysis_record(const SurfaceMesh& s, const SurfaceAnalysis& r,
+                                                  const CompareOptions& opt, double T) {
+  h5::SurfaceAnalysisRecord o;
+  o.source = s.source;
+  o.status = r.status;
+  o.area = r.shape.area;
+  o.volume = r.shape.volume;
+  o.hull_area = r.shape.hull_area;
+  o.gyrification_index = r.shape.gyrification_index;
+  o.degenerate_triangles = static_cast<std::int64_t>(r.check.degenerate_faces);
+  o.clamped_triangles = static_cast<std::int64_t>(r.clamped_faces);
+  o.a1 = r.a1;
+  o.a1_curv = r.a1_curvature;
+  o.a2 = r.a2;
+  o.texture = to_string(opt.texture);
+  o.texture_smoothed = r.texture;
+  o.smooth_time = T;
+  o.smooth_steps = static_cast<std::int64_t>(opt.smooth_steps);
+  o.eigenvalues = r.eig.values;
+  o.eigenvectors = r.eig.vectors;
+  o.mass = to_string(opt.mass);
+  o.shift = opt.eigen.sigma;
+  o.tol = opt.eigen.tol;
+  o.n_requested = static_cast<std::int64_t>(opt.eigen.num_pairs);
+  o.backend = r.eig.backend;
+  o.max_residual = r.eig.max_residual;
+  o.orthonormality_error = r.eig.orthonormality_error;
+  o.lambda0_ratio = r.eig.lambda0_ratio;
+  o.nodal_domains.assign(r.selection.nodal_count.begin(), r.selection.nodal_count.end());
+  for (int d = 0; d < 3; ++d) {
+    o.selected[static_cast<std::size_t>(d)] = r.selection.index[static_cast<std::size_t>(d)];
+    o.signs[static_cast<std::size_t>(d)] = r.selection.sign[static_cast<std::size_t>(d)];
+    o.corr[static_cast<std::size_t>(d)] = r.selection.corr[static_cast<std::size_t>(d)];
+  }
+  o.sphere = r.sphere;
+  o.sphere_status = r.selection.status;
+  o.flipped = static_cast<std::int64_t>(r.quality.flipped);
+  o.flipped_area_fraction = r.quality.flipped_area_fraction;
+  o.degree = r.quality.degree;
+  o.min_spherical_area = r.quality.min_spherical_area;
+  o.max_spherical_area = r.quality.max_spherical_area;
+  o.gate_passed = r.gate_passed;
+  return o;
 }
 
-void write_surface_analysis(h5::File& f, const std::string& g, const SurfaceMesh& s, const SurfaceAnalysis& r,
-                            const CompareOptions& opt, double T) {
-  const hsize_t nv = static_cast<hsize_t>(s.V.rows());
-  f.create_group(g);
-  f.set_attr(g, "source", s.source);
-  f.set_attr(g, "status", r.status);
-  f.set_attr(g, "area", r.shape.area);
-  f.set_attr(g, "volume", r.shape.volume);
-  f.set_attr(g, "hull_area", r.shape.hull_area);
-  f.set_attr(g, "gyrification_index", r.shape.gyrification_index);
-  f.set_attr(g, "degenerate_triangles", static_cast<std::int64_t>(r.check.degenerate_faces));
-  f.set_attr(g, "clamped_triangles", static_cast<std::int64_t>(r.clamped_faces));
-  f.write(g + "/textures/A1", to_vec(r.a1), {nv});
-  f.write(g + "/textures/A1_curv", to_vec(r.a1_curvature), {nv});
-  f.write(g + "/textures/A2", to_vec(r.a2), {nv});
-  const std::string sm = g + "/textures/" + to_string(opt.texture) + "_smoothed";
-  f.write(sm, to_vec(r.texture), {nv});
-  f.set_attr(sm, "T", T);
-  f.set_attr(sm, "steps", static_cast<std::int64_t>(opt.smooth_steps));
-  const hsize_t k = static_cast<hsize_t>(r.eig.values.size());
-  f.write(g + "/eigen/values", to_vec(r.eig.values), {k});
-  f.write(g + "/eigen/vectors", to_rowmajor(r.eig.vectors), {nv, k});
-  f.set_attr(g + "/eigen", "mass", to_string(opt.mass));
-  f.set_attr(g + "/eigen", "shift", opt.eigen.sigma);
-  f.set_attr(g + "/eigen", "tol", opt.eigen.tol);
-  f.set_attr(g + "/eigen", "n_requested", static_cast<std::int64_t>(opt.eigen.num_pairs));
-  f.set_attr(g + "/eigen", "backend", r.eig.backend);
-  f.set_attr(g + "/eigen", "max_residual", r.eig.max_residual);
-  f.set_attr(g + "/eigen", "orthonormality_error", r.eig.orthonormality_error);
-  f.set_attr(g + "/eigen", "lambda0_ratio", r.eig.lambda0_ratio);
-  std::vector<std::int32_t> nodal(r.selection.nodal_count.begin(), r.selection.nodal_count.end());
-  f.write(g + "/sphere/nodal_domains", nodal, {static_cast<hsize_t>(nodal.size())});
-  f.write(g + "/sphere/selected", std::vector<std::int32_t>(r.selection.index.begin(), r.selection.index.end()), {3});
-  f.write(g + "/sphere/signs", std::vector<std::int32_t>(r.selection.sign.begin(), r.selection.sign.end()), {3});
-  f.write(g + "/sphere/corr", std::vector<double>(r.selection.corr.begin(), r.selection.corr.end()), {3});
-  if (r.sphere.rows() > 0)
-    f.write(g + "/sphere/coords", std::vector<double>(r.sphere.data(), r.sphere.data() + r.sphere.size()), {nv, 3});
-  f.set_attr(g + "/sphere", "status", r.selection.status);
-  f.set_attr(g + "/sphere", "flipped", static_cast<std::int64_t>(r.quality.flipped));
-  f.set_attr(g + "/sphere", "flipped_area_fraction", r.quality.flipped_area_fraction);
-  f.set_attr(g + "/sphere", "degree", r.quality.degree);
-  f.set_attr(g + "/sphere", "min_spherical_area", r.quality.min_spherical_area);
-  f.set_attr(g + "/sphere", "max_spherical_area", r.quality.max_spherical_area);
-  f.set_attr(g + "/sphere", "gate_passed", static_cast<std::int64_t>(r.gate_passed));
+h5::ComparisonRecord comparison_record(const SurfaceMesh& A, const SurfaceMesh& B, const CompareResult& r,
+                                       const CompareOptions& opt, const std::string& command_line,
+                                       std::int64_t omp_threads) {
+  h5::ComparisonRecord o;
+  o.command_line = command_line;
+  o.omp_threads = omp_threads;
+  o.a = surface_analysis_record(A, r.a, opt, r.smooth_time);
+  o.b = surface_analysis_record(B, r.b, opt, r.smooth_time);
+  o.plain_ab = r.r_ab.r;
+  o.area_ab = r.r_ab_weighted.r;
+  o.plain_ba = r.r_ba.r;
+  o.area_ba = r.r_ba_weighted.r;
+  o.texture = to_string(opt.texture);
+  o.smooth_time = r.smooth_time;
+  o.status = r.status;
+  if (r.a_on_b.size() > 0) {
+    o.a_on_b = r.a_on_b;
+    o.b_on_a = r.b_on_a;
+    o.fallbacks_ab = static_cast<std::int64_t>(r.stats_ab.fallbacks());
+    o.fallbacks_ba = static_cast<std::int64_t>(r.stats_ba.fallbacks());
+  }
+  return o;
 }
 
 }  // namespace cf::analysis

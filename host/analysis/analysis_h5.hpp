@@ -1,23 +1,23 @@
 #pragma once
-// HDF5 layout of one surface's analysis (docs/hdf5-schema.md §3), shared by
-// `cortexfold compare --out` (groups /A and /B) and `cortexfold analyze` (/analysis/<step>).
-#include <Eigen/Core>
+// The analysis results as the records of their HDF5 layouts (host/output/surface_analysis.hpp,
+// host/output/comparison.hpp; docs/hdf5-schema.md §3, §5): `cortexfold analyze` writes one
+// per snapshot (/analysis/<step>), `cortexfold compare --out` the comparison file.
+#include <cstdint>
 #include <string>
-#include <vector>
 
 #include "host/analysis/compare.hpp"
-#include "host/output/h5file.hpp"
+#include "host/output/comparison.hpp"
+#include "host/output/surface_analysis.hpp"
 
 namespace cf::analysis {
 
-std::vector<double> to_vec(const Eigen::VectorXd& v);
-/// Row-major copy of a column-major Eigen matrix (#rows x #cols as stored in HDF5).
-std::vector<double> to_rowmajor(const Eigen::MatrixXd& m);
+/// The record of surface s's analysis r; T: the smoothing time used (length^2).
+h5::SurfaceAnalysisRecord surface_analysis_record(const SurfaceMesh& s, const SurfaceAnalysis& r,
+                                                  const CompareOptions& opt, double T);
 
-/// Writes group g: attrs (source, status, area, volume, hull_area, gyrification_index, ...),
-/// textures/{A1, A1_curv, A2, <texture>_smoothed}, eigen/{values, vectors}, sphere/{...}.
-/// T: the smoothing time used (length^2).
-void write_surface_analysis(h5::File& f, const std::string& g, const SurfaceMesh& s, const SurfaceAnalysis& r,
-                            const CompareOptions& opt, double T);
+/// The record of a comparison of A and B (command_line, omp_threads: provenance).
+h5::ComparisonRecord comparison_record(const SurfaceMesh& A, const SurfaceMesh& B, const CompareResult& r,
+                                       const CompareOptions& opt, const std::string& command_line,
+                                       std::int64_t omp_threads);
 
 }  // namespace cf::analysis

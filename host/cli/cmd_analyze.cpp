@@ -17,6 +17,7 @@
 #include "host/core/error.hpp"
 #include "host/output/h5file.hpp"
 #include "host/output/schema.hpp"
+#include "host/output/surface_analysis.hpp"
 
 namespace cf::cli {
 namespace {
@@ -50,11 +51,7 @@ void run(const AnalyzeArgs& a) {
     throw DataError("h5-schema", a.file + ": no /mesh/surface group: is this a `cortexfold simulate` result?");
   const MatX3i tri = h5::read_surface_group(f).triangles_local;
   Eigen::Matrix3d Minv = Eigen::Matrix3d::Identity();
-  if (!a.no_map_back && f.exists("/perturbation/M_inv")) {
-    auto m = f.read_double("/perturbation/M_inv");
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) Minv(i, j) = m[static_cast<size_t>(3 * i + j)];
-  }
+  if (!a.no_map_back && h5::has_perturbation(f)) Minv = h5::read_perturbation(f).M_inv;
   std::vector<long long> steps = a.steps;
   const auto all = h5::list_snapshots(f);
   if (steps.empty()) steps.assign(all.begin(), all.end());
@@ -63,8 +60,7 @@ void run(const AnalyzeArgs& a) {
       throw UsageError(fmt::format("--steps: {} has no snapshot at step {}", a.file, s));
   int done = 0, failed = 0;
   for (long long s : steps) {
-    const std::string g = "/analysis/" + h5::snapshot_group_name(s).substr(std::string("/snapshots/").size());
-    if (f.exists(g)) {
+    if (h5::has_snapshot_analysis(f, s)) {
       fmt::print("step {}: already analysed, kept\n", s);
       continue;
     }
@@ -74,8 +70,11 @@ void run(const AnalyzeArgs& a) {
     const real_t T = a.smooth_time >= 0 ? a.smooth_time : default_smoothing_time(surface_area(surf));
     try {
       SurfaceAnalysis r = analyze_surface(surf, opt, T);
-      write_surface_analysis(f, g, surf, r, opt, T);
-      f.set_attr(g, "mapped_back", static_cast<std::int64_t>(!Minv.isIdentity()));
+      h5::SnapshotAnalysisRecord rec;
+      rec.step = s;
+      rec.analysis = surface_analysis_record(surf, r, opt, T);
+      rec.mapped_back = !Minv.isIdentity();
+      h5::write_snapshot_analysis(f, rec);
       fmt::print(
           "step {} (t = {:.4g}): status {}, selection (u{}, u{}, u{}), map flipped {}, degree {:.3f}, GI {:.4f}\n", s,
           snap.t, r.status, r.selection.index[0], r.selection.index[1], r.selection.index[2], r.quality.flipped,
@@ -85,8 +84,10 @@ void run(const AnalyzeArgs& a) {
     } catch (const DataError& e) {
       // The surface of this snapshot is refused by the input checks (e.g. it touches itself):
       // record why and go on with the other snapshots.
-      f.create_group(g);
-      f.set_attr(g, "status", std::string("INPUT: ") + e.what());
+      h5::SnapshotAnalysisRecord rec;
+      rec.step = s;
+      rec.refused = e.what();
+      h5::write_snapshot_analysis(f, rec);
       fmt::print("step {}: not analysed: {}\n", s, e.what());
       ++failed;
     }

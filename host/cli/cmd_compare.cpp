@@ -20,8 +20,9 @@
 #include "host/core/atomic_file.hpp"
 #include "host/core/error.hpp"
 #include "host/io/surface_io.hpp"
+#include "host/io/vtu.hpp"
+#include "host/output/comparison.hpp"
 #include "host/output/h5file.hpp"
-#include "host/output/schema.hpp"
 
 namespace cf::cli {
 namespace {
@@ -38,41 +39,6 @@ struct CompareCli {
   double max_flipped = 0;
   std::string out, vtu, gifti;
 };
-
-// A triangle-surface VTU (ASCII, cell type 5) with per-vertex scalar and 3-vector fields.
-// host/io/vtu.hpp writes tetrahedral meshes only, so the few lines of XML are written here.
-void write_surface_vtu(const SurfaceMesh& s, const std::string& path,
-                       const std::vector<std::pair<std::string, Eigen::VectorXd>>& scalars,
-                       const std::vector<std::pair<std::string, MatX3r>>& vectors) {
-  write_file_atomically(path, [&](std::ostream& o) {
-    const Eigen::Index nv = s.V.rows(), nf = s.F.rows();
-    o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
-      << "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" << nv << "\" NumberOfCells=\"" << nf << "\">\n";
-    o << "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-    for (Eigen::Index i = 0; i < nv; ++i)
-      o << fmt::format("{:.17g} {:.17g} {:.17g}\n", s.V(i, 0), s.V(i, 1), s.V(i, 2));
-    o << "</DataArray></Points>\n<Cells>\n<DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n";
-    for (Eigen::Index f = 0; f < nf; ++f) o << s.F(f, 0) << ' ' << s.F(f, 1) << ' ' << s.F(f, 2) << '\n';
-    o << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
-    for (Eigen::Index f = 0; f < nf; ++f) o << 3 * (f + 1) << '\n';
-    o << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
-    for (Eigen::Index f = 0; f < nf; ++f) o << "5\n";
-    o << "</DataArray>\n</Cells>\n<PointData>\n";
-    for (const auto& [name, v] : scalars) {
-      if (v.size() != nv) continue;
-      o << "<DataArray type=\"Float64\" Name=\"" << name << "\" format=\"ascii\">\n";
-      for (Eigen::Index i = 0; i < nv; ++i) o << fmt::format("{:.17g}\n", v[i]);
-      o << "</DataArray>\n";
-    }
-    for (const auto& [name, m] : vectors) {
-      if (m.rows() != nv) continue;
-      o << "<DataArray type=\"Float64\" Name=\"" << name << "\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-      for (Eigen::Index i = 0; i < nv; ++i) o << fmt::format("{:.17g} {:.17g} {:.17g}\n", m(i, 0), m(i, 1), m(i, 2));
-      o << "</DataArray>\n";
-    }
-    o << "</PointData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
-  });
-}
 
 std::vector<std::pair<std::string, Eigen::VectorXd>> vertex_fields(const SurfaceAnalysis& r,
                                                                    const Eigen::VectorXd& other_resampled) {
@@ -153,27 +119,12 @@ void run_compare(const CompareCli& c) {
 
   if (!c.out.empty()) {
     h5::File f = h5::File::create(c.out);
-    h5::write_provenance(f,
-                         fmt::format("cortexfold compare {} {} --texture {} --smooth-time {} --eigenpairs {} --mass {}",
-                                     c.a, c.b, c.texture, c.smooth_time, c.eigenpairs, c.mass),
-                         omp_get_max_threads());
-    write_surface_analysis(f, "/A", A, r.a, opt, r.smooth_time);
-    write_surface_analysis(f, "/B", B, r.b, opt, r.smooth_time);
-    f.create_group("/correlation");
-    f.set_attr("/correlation", "plain_ab", r.r_ab.r);
-    f.set_attr("/correlation", "area_ab", r.r_ab_weighted.r);
-    f.set_attr("/correlation", "plain_ba", r.r_ba.r);
-    f.set_attr("/correlation", "area_ba", r.r_ba_weighted.r);
-    f.set_attr("/correlation", "texture", to_string(opt.texture));
-    f.set_attr("/correlation", "T", r.smooth_time);
-    f.set_attr("/correlation", "status", r.status);
-    if (r.a_on_b.size() > 0) {
-      f.write("/correlation/a_on_b", to_vec(r.a_on_b), {static_cast<hsize_t>(r.a_on_b.size())});
-      f.write("/correlation/b_on_a", to_vec(r.b_on_a), {static_cast<hsize_t>(r.b_on_a.size())});
-      f.set_attr("/correlation", "fallbacks_ab", static_cast<std::int64_t>(r.stats_ab.fallbacks()));
-      f.set_attr("/correlation", "fallbacks_ba", static_cast<std::int64_t>(r.stats_ba.fallbacks()));
-    }
-    f.set_attr("/", "status", r.status);
+    h5::write_comparison(
+        f, comparison_record(
+               A, B, r, opt,
+               fmt::format("cortexfold compare {} {} --texture {} --smooth-time {} --eigenpairs {} --mass {}", c.a, c.b,
+                           c.texture, c.smooth_time, c.eigenpairs, c.mass),
+               omp_get_max_threads()));
     f.commit();
     fmt::print("wrote {}\n", c.out);
   }

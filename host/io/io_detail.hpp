@@ -14,7 +14,7 @@
 
 #include "host/core/error.hpp"
 #include "host/io/mesh_io.hpp"
-#include "host/io/mesh_source_info.hpp"
+#include "host/mesh/mesh_source_info.hpp"
 #include "host/mesh/tet_mesh.hpp"
 
 namespace cf::io_detail {

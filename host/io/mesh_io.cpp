@@ -8,8 +8,8 @@
 
 #include "host/core/atomic_file.hpp"
 #include "host/io/io_detail.hpp"
-#include "host/io/mesh_source_info.hpp"
 #include "host/io/vtu.hpp"
+#include "host/mesh/mesh_source_info.hpp"
 #include "host/mesh/surface_mesh.hpp"
 
 namespace cf {

@@ -1,10 +1,11 @@
-// VTK XML UnstructuredGrid (.vtu) reader and writer. The XML is scanned by the minimal
-// hand-written scanner in io_detail (no XML library is in the dependency list).
-// Reader: one <Piece>; DataArray format="ascii" or "binary" (inline base64, no compressor,
-// header_type UInt32 or UInt64, either byte order); format="appended" and compressed files
-// are "unsupported". Cell type 10 (tet) becomes a tet, 5 (triangle) a listed triangle; other
-// 0D-2D cells are ignored; other 3D cells are "unsupported". A CellData Int array named
-// "domain" becomes tet_domain.
+// VTK XML UnstructuredGrid (.vtu) reader and writers (tet mesh, triangle surface: vtu.hpp). The XML is scanned by the
+// minimal hand-written scanner in io_detail (no XML library is in the dependency list). Reader: one <Piece>; DataArray
+// format="ascii" or "binary" (inline base64, no compressor, header_type UInt32 or UInt64, either byte order);
+// format="appended" and compressed files are "unsupported". Cell type 10 (tet) becomes a tet, 5 (triangle) a listed
+// triangle; other 0D-2D cells are ignored; other 3D cells are "unsupported". A CellData Int array named "domain"
+// becomes tet_domain.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -431,6 +432,39 @@ void write_vtu(const TetMesh& mesh, const std::string& path, VtuEncoding enc, co
   out += "    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
   write_file_atomically(path,
                         [&](std::ostream& os) { os.write(out.data(), static_cast<std::streamsize>(out.size())); });
+}
+
+void write_surface_vtu(const SurfaceMesh& s, const std::string& path,
+                       const std::vector<std::pair<std::string, Eigen::VectorXd>>& scalars,
+                       const std::vector<std::pair<std::string, MatX3r>>& vectors) {
+  write_file_atomically(path, [&](std::ostream& o) {
+    const Eigen::Index nv = s.V.rows(), nf = s.F.rows();
+    o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
+      << "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" << nv << "\" NumberOfCells=\"" << nf << "\">\n";
+    o << "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+    for (Eigen::Index i = 0; i < nv; ++i)
+      o << fmt::format("{:.17g} {:.17g} {:.17g}\n", s.V(i, 0), s.V(i, 1), s.V(i, 2));
+    o << "</DataArray></Points>\n<Cells>\n<DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n";
+    for (Eigen::Index f = 0; f < nf; ++f) o << s.F(f, 0) << ' ' << s.F(f, 1) << ' ' << s.F(f, 2) << '\n';
+    o << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+    for (Eigen::Index f = 0; f < nf; ++f) o << 3 * (f + 1) << '\n';
+    o << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
+    for (Eigen::Index f = 0; f < nf; ++f) o << "5\n";
+    o << "</DataArray>\n</Cells>\n<PointData>\n";
+    for (const auto& [name, v] : scalars) {
+      if (v.size() != nv) continue;
+      o << "<DataArray type=\"Float64\" Name=\"" << name << "\" format=\"ascii\">\n";
+      for (Eigen::Index i = 0; i < nv; ++i) o << fmt::format("{:.17g}\n", v[i]);
+      o << "</DataArray>\n";
+    }
+    for (const auto& [name, m] : vectors) {
+      if (m.rows() != nv) continue;
+      o << "<DataArray type=\"Float64\" Name=\"" << name << "\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+      for (Eigen::Index i = 0; i < nv; ++i) o << fmt::format("{:.17g} {:.17g} {:.17g}\n", m(i, 0), m(i, 1), m(i, 2));
+      o << "</DataArray>\n";
+    }
+    o << "</PointData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+  });
 }
 
 }  // namespace cf

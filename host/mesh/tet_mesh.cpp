@@ -9,7 +9,7 @@
 #include <string>
 
 #include "host/core/error.hpp"
-#include "host/io/mesh_source_info.hpp"
+#include "host/mesh/mesh_source_info.hpp"
 
 namespace cf {
 

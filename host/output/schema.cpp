@@ -97,6 +97,18 @@ void write_provenance(File& f, const std::string& command_line, int omp_threads)
   f.set_attr("/", "hdf5_version", std::to_string(maj) + "." + std::to_string(min) + "." + std::to_string(rel));
 }
 
+Provenance read_provenance(const File& f) {
+  Provenance p;
+  p.version = f.attr_string("/", "version");
+  p.git_hash = f.attr_string("/", "git_hash");
+  p.host = f.attr_string("/", "host");
+  p.created_utc = f.attr_string("/", "created_utc");
+  p.omp_threads = f.attr_int("/", "omp_threads");
+  p.command_line = f.attr_string("/", "command_line");
+  p.hdf5_version = f.attr_string("/", "hdf5_version");
+  return p;
+}
+
 void write_config(File& f, const std::string& toml_text, const std::string& json_text) {
   f.write_string("/config/toml", toml_text);
   f.write_string("/config/json", json_text);
@@ -301,6 +313,46 @@ SnapshotRecord read_snapshot(const File& f, std::int64_t step, bool with_nodes) 
     s.node_positions = Eigen::Map<const MatX3r>(np.data(), static_cast<Eigen::Index>(N), 3);
   }
   return s;
+}
+
+// ------------------------------------------------------------------------------ perturbation
+
+namespace {
+
+std::vector<double> rowmajor3(const Eigen::Matrix3d& m) {
+  std::vector<double> r(9);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r[static_cast<std::size_t>(3 * i + j)] = m(i, j);
+  return r;
+}
+
+Eigen::Matrix3d matrix3(const File& f, const std::string& p) {
+  auto v = read_table<double>(f, p, 3, 3, nullptr);
+  Eigen::Matrix3d m;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) m(i, j) = v[static_cast<std::size_t>(3 * i + j)];
+  return m;
+}
+
+}  // namespace
+
+void write_perturbation(File& f, const PerturbationRecord& p) {
+  f.create_group("/perturbation");
+  f.write("/perturbation/M", rowmajor3(p.M), {3, 3});
+  f.write("/perturbation/M_inv", rowmajor3(p.M_inv), {3, 3});
+  f.set_attr("/perturbation", "a", p.a);
+  f.set_attr("/perturbation", "b", p.b);
+}
+
+bool has_perturbation(const File& f) { return f.exists("/perturbation/M_inv"); }
+
+PerturbationRecord read_perturbation(const File& f) {
+  PerturbationRecord p;
+  p.M = matrix3(f, "/perturbation/M");
+  p.M_inv = matrix3(f, "/perturbation/M_inv");
+  p.a = f.attr_double("/perturbation", "a");
+  p.b = f.attr_double("/perturbation", "b");
+  return p;
 }
 
 // ------------------------------------------------------------------------------ XDMF

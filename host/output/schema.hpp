@@ -1,6 +1,19 @@
 #pragma once
-// Writers and readers of the cortexfold HDF5 result schema (docs/hdf5-schema.md is the
-// reference: every group, dataset, shape, dtype, unit and attribute is listed there).
+// The cortexfold HDF5 layouts (docs/hdf5-schema.md is the reference: every group, dataset,
+// shape, dtype, unit and attribute is listed there). host/output/ owns every layout: no code
+// outside it names an HDF5 path.
+//
+// Where things go: one unit per file kind, host/output/<kind>.hpp/.cpp, holding
+//   struct <Kind>Record { ... };                      plain data, no analysis/sim types
+//   void write_<kind>(File&, const <Kind>Record&);    every path and attribute name of the kind
+//   <Kind>Record read_<kind>(const File&);            DataError naming file and object when wrong
+// (or section-wise functions when the file is written in parts, e.g. snapshots appended during
+// a run), a round-trip test in tests/output/<kind>_test.cpp, and one section of
+// docs/hdf5-schema.md. Callers (sim, analysis, study, cli) fill the record from their own types
+// and call write/read. Kinds: result.hpp (simulate), checkpoint.hpp, surface_analysis.hpp
+// (analyze; also the /A, /B groups of a comparison), comparison.hpp (compare --out),
+// study_member.hpp, study_summary.hpp. This header holds the sections several kinds share:
+// provenance, config, mesh, snapshots, perturbation, and the XDMF sidecar of a result.
 //
 // Conventions:
 //   - all indices are 0-based int32, in the internal (possibly reordered) numbering;
@@ -9,6 +22,7 @@
 //     /mesh/normalization convert back: x = c + s x' (input units)
 //   - arrays are row-major (#rows x columns as listed)
 // HDF5 is not thread-safe here: call these from one thread (see h5file.hpp).
+#include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -25,6 +39,13 @@ namespace cf::h5 {
 /// created_utc ("YYYY-MM-DDTHH:MM:SSZ", now), omp_threads (int64, `omp_threads`),
 /// command_line (`command_line` verbatim), hdf5_version ("1.10.8").
 void write_provenance(File& f, const std::string& command_line, int omp_threads);
+
+/// The root attributes written by write_provenance, read back.
+struct Provenance {
+  std::string version, git_hash, host, created_utc, command_line, hdf5_version;
+  std::int64_t omp_threads = 0;
+};
+Provenance read_provenance(const File& f);
 
 /// "/config/toml" and "/config/json": the validated configuration as given (TOML) and as
 /// resolved with every default filled in (JSON), both scalar UTF-8 strings.
@@ -98,6 +119,19 @@ void write_snapshot(File& f, const SnapshotRecord& s);
 SnapshotRecord read_snapshot(const File& f, std::int64_t step, bool with_nodes = true);
 /// Steps of every snapshot in the file, ascending (empty when there is no /snapshots).
 std::vector<std::int64_t> list_snapshots(const File& f);
+
+/// "/perturbation" (result and checkpoint): the anatomy perturbation M_ab = diag(a, b, 1/(ab))
+/// applied to the normalised mesh before the run.
+///   M, M_inv   /perturbation/M, /perturbation/M_inv, [3 x 3] float64 row-major
+///   a, b       attributes of /perturbation (float64)
+struct PerturbationRecord {
+  double a = 1, b = 1;
+  Eigen::Matrix3d M = Eigen::Matrix3d::Identity(), M_inv = Eigen::Matrix3d::Identity();
+};
+void write_perturbation(File& f, const PerturbationRecord& p);
+bool has_perturbation(const File& f);
+/// DataError naming the file when /perturbation or one of its parts is missing or mis-shaped.
+PerturbationRecord read_perturbation(const File& f);
 
 /// Writes an XDMF 3 sidecar (atomically) for the complete file `h5_path`.
 ///   With a surface group and snapshots: one Temporal collection "run" with, per snapshot

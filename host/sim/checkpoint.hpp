@@ -6,14 +6,17 @@
 // lists rebuilt at the restored x give the same active pairs (docs/solver.md), so a resumed
 // run reproduces the uninterrupted one bit for bit.
 //
-// Layout: /checkpoint/x (#N x 3), /checkpoint/v (#N x 3), attributes on /checkpoint:
-// t (double), step (int64), dt (double), num_nodes, num_tets (int64), config_json (string).
+// Layout: host/output/checkpoint.hpp (docs/hdf5-schema.md §4).
 #include <filesystem>
 
+#include "host/output/checkpoint.hpp"
 #include "host/output/h5file.hpp"
 #include "host/sim/simulation.hpp"
 
 namespace cf {
+
+/// The state the /checkpoint group stores, taken from sim (x, v are sim.solver().x(), v()).
+h5::CheckpointState checkpoint_state(const Simulation& sim);
 
 void write_checkpoint(const std::filesystem::path& path, const Simulation& sim);
 /// The /checkpoint group alone, into an open file (the run driver adds its snapshots and

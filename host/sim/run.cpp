@@ -17,6 +17,7 @@
 #include "host/core/progress.hpp"
 #include "host/core/signals.hpp"
 #include "host/output/h5file.hpp"
+#include "host/output/result.hpp"
 #include "host/output/schema.hpp"
 #include "host/sim/checkpoint.hpp"
 #include "host/sim/simulation.hpp"
@@ -209,28 +210,20 @@ h5::SnapshotRecord make_record(Simulation& sim, bool with_nodes) {
   return r;
 }
 
-void write_perturbation(h5::File& f, double a, double b) {
-  const Eigen::Matrix3d M = perturbation_matrix(a, b), Mi = M.inverse();
-  std::vector<double> m(9), mi(9);
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) {
-      m[static_cast<size_t>(3 * i + j)] = M(i, j);
-      mi[static_cast<size_t>(3 * i + j)] = Mi(i, j);
-    }
-  f.create_group("/perturbation");
-  f.write("/perturbation/M", m, {3, 3});
-  f.write("/perturbation/M_inv", mi, {3, 3});
-  f.set_attr("/perturbation", "a", a);
-  f.set_attr("/perturbation", "b", b);
+h5::PerturbationRecord perturbation_record(double a, double b) {
+  h5::PerturbationRecord p;
+  p.a = a;
+  p.b = b;
+  p.M = perturbation_matrix(a, b);
+  p.M_inv = p.M.inverse();
+  return p;
 }
 
 void write_checkpoint_file(const fs::path& path, const Simulation& sim, const RunSpec& spec,
                            const std::vector<h5::SnapshotRecord>& snaps) {
   auto f = h5::File::create(path);
-  write_checkpoint_group(f, sim);
-  write_perturbation(f, spec.perturb_a, spec.perturb_b);
-  f.set_attr("/checkpoint", "total_steps", static_cast<std::int64_t>(spec.steps));
-  for (const auto& s : snaps) h5::write_snapshot(f, s);
+  h5::write_checkpoint(f, checkpoint_state(sim), sim.solver().x(), sim.solver().v(),
+                       perturbation_record(spec.perturb_a, spec.perturb_b), spec.steps, snaps);
   f.commit();
 }
 
@@ -264,7 +257,8 @@ RunSummary run_simulation(const RunSpec& spec) {
   RunSummary summary;
   if (spec.resume && fs::exists(ckpt)) {
     auto f = h5::File::open_read(ckpt);
-    const double ca = f.attr_double("/perturbation", "a"), cb = f.attr_double("/perturbation", "b");
+    const h5::PerturbationRecord cp = h5::read_perturbation(f);
+    const double ca = cp.a, cb = cp.b;
     if (ca != spec.perturb_a || cb != spec.perturb_b)
       throw DataError("checkpoint-mismatch", fmt::format("{}: checkpoint of perturbation a = {}, b = {}, this run has "
                                                          "a = {}, b = {}; remove the checkpoint or fix the run",
@@ -343,12 +337,13 @@ RunSummary run_simulation(const RunSpec& spec) {
 
   std::sort(snaps.begin(), snaps.end(), [](const auto& x, const auto& y) { return x.step < y.step; });
   auto f = h5::File::create(spec.out);
-  h5::write_provenance(f, spec.command_line, omp_get_max_threads());
-  h5::write_config(f, spec.config_toml, sim_config_to_json(sim.config()));
-  h5::write_mesh_group(f, spec.mesh, spec.norm, &surf);
-  write_perturbation(f, spec.perturb_a, spec.perturb_b);
-  f.set_attr("/", "total_steps", static_cast<std::int64_t>(spec.steps));
-  for (const auto& s : snaps) h5::write_snapshot(f, s);
+  h5::ResultHeader header;
+  header.command_line = spec.command_line;
+  header.omp_threads = omp_get_max_threads();
+  header.config = {spec.config_toml, sim_config_to_json(sim.config())};
+  header.perturbation = perturbation_record(spec.perturb_a, spec.perturb_b);
+  header.total_steps = spec.steps;
+  h5::write_result(f, header, spec.mesh, spec.norm, surf, snaps);
   f.commit();
   std::error_code ec;
   fs::remove(ckpt, ec);  // the result is whole: the checkpoint is no longer needed

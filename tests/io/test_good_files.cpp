@@ -8,9 +8,9 @@
 
 #include "host/core/error.hpp"
 #include "host/io/mesh_io.hpp"
-#include "host/io/mesh_source_info.hpp"
 #include "host/io/surface_formats.hpp"
 #include "host/io/surface_io.hpp"
+#include "host/mesh/mesh_source_info.hpp"
 #include "host/mesh/surface_mesh.hpp"
 #include "io_test_paths.hpp"
 

@@ -1,8 +1,8 @@
 #pragma once
 // Where each node/tet of a TetMesh came from in its file, so validation errors can name the
 // file line and the id the file uses (Gmsh element tags may differ from positions).
-// Declared here (host/io, owned by the I/O component) and defined in host/mesh/tet_mesh.cpp
-// next to validate_tet_mesh, which it extends; this header depends only on tet_mesh.hpp.
+// Filled by the mesh readers (host/io) and consumed by validate_tet_mesh (defined in
+// host/mesh/tet_mesh.cpp, which it extends): a mesh type, so host/mesh never includes host/io.
 #include <vector>
 
 #include "host/mesh/tet_mesh.hpp"

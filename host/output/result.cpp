@@ -1,0 +1,31 @@
+#include "host/output/result.hpp"
+
+namespace cf::h5 {
+
+void write_result(File& f, const ResultHeader& h, const TetMesh& mesh, const Normalization& norm,
+                  const TetSurface& surface, const std::vector<SnapshotRecord>& snapshots) {
+  write_provenance(f, h.command_line, static_cast<int>(h.omp_threads));
+  write_config(f, h.config.toml, h.config.json);
+  write_mesh_group(f, mesh, norm, &surface);
+  write_perturbation(f, h.perturbation);
+  f.set_attr("/", "total_steps", h.total_steps);
+  for (const auto& s : snapshots) write_snapshot(f, s);
+}
+
+std::int64_t read_total_steps(const File& f) { return f.attr_int("/", "total_steps"); }
+
+ResultRecord read_result(const File& f, bool with_nodes) {
+  ResultRecord r;
+  r.provenance = read_provenance(f);
+  r.header.command_line = r.provenance.command_line;
+  r.header.omp_threads = r.provenance.omp_threads;
+  r.header.config = read_config(f);
+  r.mesh = read_mesh_group(f);
+  r.surface = read_surface_group(f);
+  r.header.perturbation = read_perturbation(f);
+  r.header.total_steps = read_total_steps(f);
+  for (std::int64_t s : list_snapshots(f)) r.snapshots.push_back(read_snapshot(f, s, with_nodes));
+  return r;
+}
+
+}  // namespace cf::h5

@@ -1,0 +1,51 @@
+#pragma once
+// The simulation result file (`cortexfold simulate --out run.h5`, docs/hdf5-schema.md §2):
+// root provenance, /config, /mesh with /mesh/surface, /perturbation, root attribute
+// total_steps, one /snapshots/<step> group per saved step (sections in schema.hpp), and the
+// /analysis/<step> groups `cortexfold analyze` adds (surface_analysis.hpp).
+//
+// The run keeps its snapshots in memory and writes the whole file once it is done, so the
+// writer takes the mesh and the snapshots by reference (nothing is copied); the reader
+// returns one record.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "host/mesh/normalize.hpp"
+#include "host/mesh/surface_mesh.hpp"
+#include "host/mesh/tet_mesh.hpp"
+#include "host/output/h5file.hpp"
+#include "host/output/schema.hpp"
+
+namespace cf::h5 {
+
+/// What a result holds besides the mesh and the snapshots.
+struct ResultHeader {
+  std::string command_line;         ///< root attribute command_line (provenance)
+  std::int64_t omp_threads = 0;     ///< root attribute omp_threads (provenance)
+  ConfigText config;                ///< /config/toml (as given), /config/json (resolved)
+  PerturbationRecord perturbation;  ///< /perturbation
+  std::int64_t total_steps = 0;     ///< root attribute total_steps: the run's last step
+};
+
+/// Writes a whole result in the order provenance, /config, /mesh (+ surface), /perturbation,
+/// total_steps, snapshots (ascending as given). `mesh` in normalised units, unperturbed.
+void write_result(File& f, const ResultHeader& h, const TetMesh& mesh, const Normalization& norm,
+                  const TetSurface& surface, const std::vector<SnapshotRecord>& snapshots);
+
+struct ResultRecord {
+  ResultHeader header;   ///< command_line and omp_threads from the provenance attributes
+  Provenance provenance;  ///< every root provenance attribute
+  StoredMesh mesh;
+  StoredSurface surface;
+  std::vector<SnapshotRecord> snapshots;  ///< ascending step
+};
+
+/// Reads a whole result (node_positions of the snapshots only with `with_nodes`). DataError
+/// naming the file and object when a part is missing or mis-shaped.
+ResultRecord read_result(const File& f, bool with_nodes = true);
+
+/// Root attribute total_steps alone.
+std::int64_t read_total_steps(const File& f);
+
+}  // namespace cf::h5
