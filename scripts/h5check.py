@@ -7,8 +7,10 @@ tests/output and handy by hand:
   h5check.py xml  RUN.xdmf [--times T0,T1,...]   XML well-formed + XDMF structure (no h5py)
   h5check.py xdmf RUN.xdmf                        every HDF DataItem: dataset exists, shape and
                                                   dtype as the XDMF states (needs h5py)
-  h5check.py schema RUN.h5                        complete flag and /mesh, /snapshots layout as
-                                                  in docs/hdf5-schema.md (needs h5py)
+  h5check.py schema FILE.h5                       complete flag and the layout of the file's kind
+                                                  as in docs/hdf5-schema.md: result (/mesh,
+                                                  /snapshots, /perturbation, /analysis),
+                                                  checkpoint, comparison (needs h5py)
   h5check.py dump RUN.h5                          tree with shapes, dtypes and attributes
 
 Exit codes: 0 ok, 1 check failed (messages on stderr), 2 usage, 77 h5py missing (skip).
@@ -228,7 +230,109 @@ def check_schema(path):
                         fail("%s: /snapshots/%s/surface_positions is %s %s" % (path, name, sp.shape, sp.dtype))
                     if "node_positions" in g and g["node_positions"].shape != (N, 3):
                         fail("%s: /snapshots/%s/node_positions is %s" % (path, name, g["node_positions"].shape))
-    print("h5check: schema ok: %s" % path)
+        kind = "other"
+        if "perturbation" in f:
+            check_perturbation(path, f)
+        if "checkpoint" in f:
+            kind = "checkpoint"
+            check_checkpoint(path, f)
+        elif "correlation" in f:
+            kind = "comparison"
+            check_comparison(path, f)
+        elif "mesh" in f:
+            kind = "result"
+            if "analysis" in f:
+                V = f["mesh/surface/nodes"].shape[0] if "surface" in f["mesh"] else None
+                for name, g in f["analysis"].items():
+                    where = "/analysis/" + name
+                    if not (name.isdigit() and "snapshots" in f and name in f["snapshots"]):
+                        fail("%s: %s has no snapshot /snapshots/%s" % (path, where, name))
+                    status = str(g.attrs.get("status", ""))
+                    if status.startswith("INPUT: ") and "textures" not in g:
+                        continue  # a surface refused by the input checks: status only
+                    check_surface_analysis(path, f, where, V)
+                    if "mapped_back" not in g.attrs:
+                        fail("%s: %s lacks attribute mapped_back" % (path, where))
+    print("h5check: schema ok: %s (kind %s)" % (path, kind))
+
+
+def need_attrs(path, obj, where, names):
+    missing = [a for a in names if a not in obj.attrs]
+    if missing:
+        fail("%s: %s lacks attributes %s" % (path, where, missing))
+
+
+def need_dataset(path, f, p, shape, kind, size=8):
+    """Dataset p exists with `shape` (None entries: any length) and dtype kind/size."""
+    if p not in f or not hasattr(f[p], "shape"):
+        fail("%s: dataset %s missing" % (path, p))
+    d = f[p]
+    if len(d.shape) != len(shape) or any(w is not None and g != w for g, w in zip(d.shape, shape)):
+        fail("%s: %s has shape %s, expected %s" % (path, p, d.shape, shape))
+    if d.dtype.kind != kind or d.dtype.itemsize != size:
+        fail("%s: %s is %s, expected %s%d" % (path, p, d.dtype, kind, 8 * size))
+    return d
+
+
+def check_perturbation(path, f):
+    need_dataset(path, f, "/perturbation/M", (3, 3), "f")
+    need_dataset(path, f, "/perturbation/M_inv", (3, 3), "f")
+    need_attrs(path, f["perturbation"], "/perturbation", ("a", "b"))
+
+
+def check_checkpoint(path, f):
+    g = f["checkpoint"]
+    need_attrs(path, g, "/checkpoint", ("t", "step", "dt", "num_nodes", "num_tets", "config_json"))
+    n = int(g.attrs["num_nodes"])
+    need_dataset(path, f, "/checkpoint/x", (n, 3), "f")
+    need_dataset(path, f, "/checkpoint/v", (n, 3), "f")
+    if "snapshots" in f:
+        for name, s in f["snapshots"].items():
+            need_attrs(path, s, "/snapshots/" + name, ("step", "t", "dt", "alpha", "H", "elastic_energy",
+                                                       "kinetic_energy", "inverted", "area", "volume", "gi"))
+            need_dataset(path, f, "/snapshots/%s/surface_positions" % name, (None, 3), "f")
+
+
+def check_surface_analysis(path, f, g, V):
+    """One analysed surface (docs/hdf5-schema.md section 3) at group g; V: #vertices or None."""
+    need_attrs(path, f[g], g, ("source", "status", "area", "volume", "hull_area", "gyrification_index",
+                               "degenerate_triangles", "clamped_triangles"))
+    a1 = need_dataset(path, f, g + "/textures/A1", (V,), "f")
+    V = a1.shape[0]
+    need_dataset(path, f, g + "/textures/A1_curv", (V,), "f")
+    need_dataset(path, f, g + "/textures/A2", (V,), "f")
+    smoothed = [k for k in f[g + "/textures"].keys() if k.endswith("_smoothed")]
+    if len(smoothed) != 1 or smoothed[0][:-len("_smoothed")] not in ("A1", "A1curv", "A2"):
+        fail("%s: %s/textures holds %s, expected one <A1|A1curv|A2>_smoothed" % (path, g, smoothed))
+    sm = g + "/textures/" + smoothed[0]
+    need_dataset(path, f, sm, (V,), "f")
+    need_attrs(path, f[sm], sm, ("T", "steps"))
+    k = need_dataset(path, f, g + "/eigen/values", (None,), "f").shape[0]
+    need_dataset(path, f, g + "/eigen/vectors", (V, k), "f")
+    need_attrs(path, f[g + "/eigen"], g + "/eigen", ("mass", "shift", "tol", "n_requested", "backend",
+                                                     "max_residual", "orthonormality_error", "lambda0_ratio"))
+    need_dataset(path, f, g + "/sphere/nodal_domains", (None,), "i", 4)
+    need_dataset(path, f, g + "/sphere/selected", (3,), "i", 4)
+    need_dataset(path, f, g + "/sphere/signs", (3,), "i", 4)
+    need_dataset(path, f, g + "/sphere/corr", (3,), "f")
+    if "coords" in f[g + "/sphere"]:
+        need_dataset(path, f, g + "/sphere/coords", (V, 3), "f")
+    need_attrs(path, f[g + "/sphere"], g + "/sphere", ("status", "flipped", "flipped_area_fraction", "degree",
+                                                       "min_spherical_area", "max_spherical_area", "gate_passed"))
+    return V
+
+
+def check_comparison(path, f):
+    VA = check_surface_analysis(path, f, "/A", None)
+    VB = check_surface_analysis(path, f, "/B", None)
+    c = f["correlation"]
+    need_attrs(path, c, "/correlation", ("plain_ab", "area_ab", "plain_ba", "area_ba", "texture", "T", "status"))
+    if "status" not in f.attrs:
+        fail("%s: root attribute status missing" % path)
+    if "a_on_b" in c:
+        need_dataset(path, f, "/correlation/a_on_b", (VB,), "f")
+        need_dataset(path, f, "/correlation/b_on_a", (VA,), "f")
+        need_attrs(path, c, "/correlation", ("fallbacks_ab", "fallbacks_ba"))
 
 
 def dump(path):
