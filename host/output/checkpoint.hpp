@@ -20,9 +20,9 @@ namespace cf::h5 {
 
 /// The scalars of the /checkpoint group.
 struct CheckpointState {
-  double t = 0;            ///< model time
-  std::int64_t step = 0;   ///< steps done
-  double dt = 0;           ///< time step the run uses
+  double t = 0;           ///< model time
+  std::int64_t step = 0;  ///< steps done
+  double dt = 0;          ///< time step the run uses
   std::int64_t num_nodes = 0, num_tets = 0;
   std::string config_json;  ///< resolved configuration (sim_config_to_json)
 };

@@ -15,9 +15,9 @@
 namespace cf::h5 {
 
 struct ComparisonRecord {
-  std::string command_line;      ///< root attribute command_line (provenance)
-  std::int64_t omp_threads = 0;  ///< root attribute omp_threads (provenance)
-  SurfaceAnalysisRecord a, b;    ///< /A, /B
+  std::string command_line;          ///< root attribute command_line (provenance)
+  std::int64_t omp_threads = 0;      ///< root attribute omp_threads (provenance)
+  SurfaceAnalysisRecord a, b;        ///< /A, /B
   double plain_ab = 0, area_ab = 0;  ///< Pearson r of A's texture on B vs B's (plain, area-weighted)
   double plain_ba = 0, area_ba = 0;  ///< the other direction
   std::string texture;               ///< texture compared: A1, A1curv or A2

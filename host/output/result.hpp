@@ -34,7 +34,7 @@ void write_result(File& f, const ResultHeader& h, const TetMesh& mesh, const Nor
                   const TetSurface& surface, const std::vector<SnapshotRecord>& snapshots);
 
 struct ResultRecord {
-  ResultHeader header;   ///< command_line and omp_threads from the provenance attributes
+  ResultHeader header;    ///< command_line and omp_threads from the provenance attributes
   Provenance provenance;  ///< every root provenance attribute
   StoredMesh mesh;
   StoredSurface surface;

@@ -28,8 +28,7 @@ std::vector<double> to_rowmajor(const Eigen::MatrixXd& m) {
 Eigen::VectorXd read_vec(const File& f, const std::string& p) {
   std::vector<hsize_t> d;
   std::vector<double> v = f.read_double(p, &d);
-  if (d.size() != 1)
-    throw DataError("h5-schema", f.path().string() + ": dataset " + p + " is not one-dimensional");
+  if (d.size() != 1) throw DataError("h5-schema", f.path().string() + ": dataset " + p + " is not one-dimensional");
   return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 

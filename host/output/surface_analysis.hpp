@@ -38,8 +38,8 @@ struct SurfaceAnalysisRecord {
   double area = 0, volume = 0, hull_area = 0, gyrification_index = 0;
   std::int64_t degenerate_triangles = 0, clamped_triangles = 0;
 
-  Eigen::VectorXd a1, a1_curv, a2;  ///< #V raw textures (radians, 1/length, 1/length)
-  std::string texture;              ///< the smoothed texture's name: A1, A1curv or A2
+  Eigen::VectorXd a1, a1_curv, a2;   ///< #V raw textures (radians, 1/length, 1/length)
+  std::string texture;               ///< the smoothed texture's name: A1, A1curv or A2
   Eigen::VectorXd texture_smoothed;  ///< #V
   double smooth_time = 0;            ///< T, length^2 (attribute T)
   std::int64_t smooth_steps = 0;     ///< attribute steps

@@ -3,6 +3,7 @@
 // are not checkpoints or have mis-shaped state are refused naming the file.
 #include "host/output/checkpoint.hpp"
 
+#include <Eigen/LU>
 #include <cmath>
 #include <cstring>
 

@@ -50,7 +50,9 @@ void expect_same(const h5::ComparisonRecord& g, const h5::ComparisonRecord& w) {
   EXPECT_EQ(g.plain_ab, w.plain_ab);
   EXPECT_EQ(g.area_ab, w.area_ab);
   EXPECT_EQ(std::isnan(g.plain_ba), std::isnan(w.plain_ba));
-  if (!std::isnan(w.plain_ba)) EXPECT_EQ(g.plain_ba, w.plain_ba);
+  if (!std::isnan(w.plain_ba)) {
+    EXPECT_EQ(g.plain_ba, w.plain_ba);
+  }
   EXPECT_EQ(g.area_ba, w.area_ba);
   EXPECT_EQ(g.texture, w.texture);
   EXPECT_EQ(g.smooth_time, w.smooth_time);

@@ -3,6 +3,7 @@
 // independent checker (scripts/h5check.py schema) accepts the file.
 #include "host/output/result.hpp"
 
+#include <Eigen/LU>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -89,7 +90,8 @@ fs::path write_sample(const std::string& name) {
   const fs::path p = cf::test::scratch_dir(name) / "r.h5";
   OneTet t;
   File f = File::create(p);
-  h5::write_result(f, header(), t.mesh, t.norm, t.surface, {snapshot(0, true), snapshot(100, false), snapshot(200, true)});
+  h5::write_result(f, header(), t.mesh, t.norm, t.surface,
+                   {snapshot(0, true), snapshot(100, false), snapshot(200, true)});
   f.commit();
   return p;
 }
@@ -137,9 +139,9 @@ TEST(H5Result, EverySectionRoundTripsBitExactly) {
 TEST(H5Result, ObjectsSitAtTheDocumentedPaths) {
   const fs::path p = write_sample("result_paths");
   const File f = File::open_read(p);
-  for (const char* obj : {"/config/toml", "/config/json", "/mesh/nodes", "/mesh/surface/triangles_local",
-                          "/perturbation/M", "/perturbation/M_inv", "/snapshots/000100/surface_positions",
-                          "/snapshots/000200/node_positions"})
+  for (const char* obj :
+       {"/config/toml", "/config/json", "/mesh/nodes", "/mesh/surface/triangles_local", "/perturbation/M",
+        "/perturbation/M_inv", "/snapshots/000100/surface_positions", "/snapshots/000200/node_positions"})
     EXPECT_TRUE(f.exists(obj)) << obj;
   EXPECT_FALSE(f.exists("/snapshots/000100/node_positions"));
   EXPECT_EQ(f.dims("/perturbation/M"), (std::vector<hsize_t>{3, 3}));
