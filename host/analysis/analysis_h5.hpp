@@ -1,6 +1,6 @@
 #pragma once
 // The analysis results as the records of their HDF5 layouts (host/output/surface_analysis.hpp,
-// host/output/comparison.hpp; docs/hdf5-schema.md §3, §5): `cortexfold analyze` writes one
+// host/output/comparison.hpp; docs/hdf5-schema.md §3, §6): `cortexfold analyze` writes one
 // per snapshot (/analysis/<step>), `cortexfold compare --out` the comparison file.
 #include <cstdint>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// The comparison file (`cortexfold compare A B --out cmp.h5`, docs/hdf5-schema.md §5):
+// The comparison file (`cortexfold compare A B --out cmp.h5`, docs/hdf5-schema.md §6):
 //   root attributes    provenance (schema.hpp), status (string, = /correlation status)
 //   /A, /B             the analysis of each surface (surface_analysis.hpp)
 //   /correlation       attributes plain_ab, area_ab, plain_ba, area_ba, T (float64),

@@ -1,6 +1,6 @@
 // The comparison file kind (host/output/comparison.hpp): write_comparison then read_comparison
 // gives back both surface analyses and the correlations, with and without the resampled
-// textures, at the paths docs/hdf5-schema.md §5 names.
+// textures, at the paths docs/hdf5-schema.md §6 names.
 #include "host/output/comparison.hpp"
 
 #include <cmath>
