@@ -37,6 +37,8 @@
 
 namespace {
 
+using Phase = cf::StepPhase;
+
 double cpu_seconds() {
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
@@ -138,8 +140,9 @@ void interleaved_rounds(const cf::TetMesh& mesh, const cf::TetSurface& surf, con
       std::printf(
           "ROUND %d tets=%d variant=%s threads=%d tet_steps_per_s=%.4g volumes_ns=%.2f forces_ns=%.2f "
           "contact_ns=%.2f update_ns=%.2f\n",
-          r, mesh.num_tets(), vname.c_str(), threads[i], this_round[i], 1e9 * pt.volumes / (T * steps),
-          1e9 * pt.forces / (T * steps), 1e9 * pt.contact / (T * steps), 1e9 * (pt.update + pt.nodal_j) / (T * steps));
+          r, mesh.num_tets(), vname.c_str(), threads[i], this_round[i], 1e9 * pt[Phase::Volumes] / (T * steps),
+          1e9 * pt[Phase::Forces] / (T * steps), 1e9 * pt[Phase::Contact] / (T * steps),
+          1e9 * (pt[Phase::Update] + pt[Phase::NodalJ]) / (T * steps));
     }
     for (size_t i = 0; i < threads.size(); ++i) ratio[i].push_back(this_round[i] / this_round[0]);
   }
@@ -277,10 +280,10 @@ int main(int argc, char** argv) {
               "contact=%.1f%% update=%.1f%% rebuild=%.1f%% rebuilds=%d inverted=%d pairs_per_surf_vert=%.2f "
               "estimate_over_state_bytes=%.3f\n",
               mesh.num_tets(), vname.c_str(), nt, used, s.kernel_isa(), s.schedule().num_colours(), steps, rate,
-              rate / used, T * steps / cpu, static_cast<double>(s.state_bytes()) / T, 100 * pt.volumes / tot,
-              100 * pt.nodal_j / tot, 100 * pt.forces / tot, 100 * pt.contact / tot, 100 * pt.update / tot,
-              100 * pt.rebuild / tot, s.contact().num_rebuilds(), s.stats().inverted,
-              static_cast<double>(s.contact().num_pairs()) / surf.surface.num_vertices(),
+              rate / used, T * steps / cpu, static_cast<double>(s.state_bytes()) / T, 100 * pt[Phase::Volumes] / tot,
+              100 * pt[Phase::NodalJ] / tot, 100 * pt[Phase::Forces] / tot, 100 * pt[Phase::Contact] / tot,
+              100 * pt[Phase::Update] / tot, 100 * pt[Phase::Rebuild] / tot, s.contact().num_rebuilds(),
+              s.stats().inverted, static_cast<double>(s.contact().num_pairs()) / surf.surface.num_vertices(),
               static_cast<double>(
                   cf::estimate_solver_bytes(mesh.num_nodes(), mesh.num_tets(), surf.surface.num_vertices())) /
                   static_cast<double>(s.state_bytes()));

@@ -171,21 +171,6 @@ bool ContactState::is_excluded(index_t s, index_t face) const {
   return std::binary_search(b, e, face);
 }
 
-bool ContactState::needs_rebuild(const real_t* x) const {
-  const real_t lim = 0.5 * (hs_ - hc_);
-  const real_t lim2 = lim * lim;
-  const index_t ns = num_surf_verts();
-  int need = 0;
-#pragma omp parallel for reduction(| : need) schedule(static) if (ns > params_.parallel_min_surf_verts)
-  for (index_t s = 0; s < ns; ++s) {
-    const real_t* xp = x + 3 * static_cast<size_t>(surf_to_node_[static_cast<size_t>(s)]);
-    const real_t* xr = &x_at_rebuild_[3 * static_cast<size_t>(s)];
-    const real_t d0 = xp[0] - xr[0], d1 = xp[1] - xr[1], d2 = xp[2] - xr[2];
-    need |= (d0 * d0 + d1 * d1 + d2 * d2 > lim2) ? 1 : 0;
-  }
-  return need != 0;
-}
-
 void ContactState::mark_moved_for_surf_verts(const real_t* x, int* thread_flag) const {
   const real_t lim = 0.5 * (hs_ - hc_);
   const real_t lim2 = lim * lim;

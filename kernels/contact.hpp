@@ -28,7 +28,7 @@
 #include <string>
 #include <vector>
 
-#include "kernels/neo_hookean.hpp"
+#include "kernels/material.hpp"
 #include "kernels/types.hpp"
 
 namespace cf {
@@ -70,8 +70,6 @@ class ContactState {
   real_t hc() const { return hc_; }
   const ContactParams& params() const { return params_; }
 
-  /// True when some surface vertex moved more than 0.5 (hs - hc) since the last rebuild.
-  bool needs_rebuild(const real_t* x) const;
   /// Rebuilds the proximity lists at positions x (opens its own parallel region).
   void rebuild_for_surf_verts(const real_t* x);
   index_t num_rebuilds() const { return rebuilds_; }

@@ -5,21 +5,21 @@
 //   2. computes all tets in one `#pragma omp simd` loop (branch-free; degenerate tets are
 //      flagged and redone by a scalar SVD pass),
 //   3. scatters the per-corner results into nodal arrays, tet by tet, corners 0..3 in order.
-// The bodies live in elem_kernels.inl, compiled twice by solver.cpp: for baseline x86-64 and
-// for AVX-512 (chosen at run time). Neither build contracts a*b+c into FMA, so both give the
-// same bits.
+// The physics comes from policies (material.hpp: the law, a template parameter; growth_law.hpp:
+// GrowthKinematics): the kernels hold only the element geometry (A, M = A0^-1 G^-1, F, cof F,
+// the branch test) and the assembly. The bodies live in elem_kernels.inl, compiled three times
+// by solver.cpp: for baseline x86-64, AVX2 and AVX-512 (chosen at run time). None of the
+// builds contracts a*b+c into FMA, so all give the same bits.
 #include <cstddef>
 
-#include "kernels/neo_hookean.hpp"
+#include "kernels/growth_law.hpp"
+#include "kernels/material.hpp"
+#include "kernels/schedule.hpp"
 #include "kernels/types.hpp"
 
 namespace cf {
 
 inline constexpr index_t kElemBatch = 32;
-
-/// Scatter mode of the kernels: plain `+=` (coloured / serial / thread-buffer schedules) or
-/// `omp atomic`.
-enum ElemScatterMode : int { kScatterDirect = 0, kScatterAtomic = 1 };
 
 /// Element arrays (schedule order; layouts as in solver.hpp).
 struct ElemArrays {
@@ -34,18 +34,19 @@ struct ElemArrays {
   std::size_t T;        ///< number of tets (component stride)
 };
 
-/// Scalars of one evaluation.
-struct ElemScalars {
-  real_t alpha;      ///< alpha(t)
-  real_t Hinv;       ///< 1 / H(t)
-  real_t sharpness;  ///< logistic sharpness of gm (10)
-  real_t iso;        ///< 1: isotropic growth (G = g I), 0: tangential
-  real_t K, eps, mu_gray, mu_white;
+/// The physics of one evaluation, the same for every tet: the law's parameters, mu(gm) and
+/// the growth kinematics at time t.
+struct ElemPhysics {
+  MaterialParams material;
+  ShearModulus mu;
+  GrowthKinematics growth;
 };
 
-/// Forces of one degenerate/inverted tet (SVD branch). A: current edge matrix, Ai: A0^-1,
-/// n: growth normal; writes out12 = [f0 f1 f2 f3] (12 values, node-major).
-void inverted_forces_for_elem(const Mat3& A, const Mat3& Ai, const Vec3& n, real_t g, real_t gm, real_t v0, real_t Ja,
-                              const ElemScalars& s, real_t* out12);
+/// Forces of one degenerate/inverted tet (SVD branch) under `law`. A: current edge matrix,
+/// Ai: A0^-1, n: growth normal; writes out12 = [f0 f1 f2 f3] (12 values, node-major).
+/// Compiled once (baseline ISA, kernels/inverted_branch.cpp) for every law.
+template <class Law>
+void inverted_forces_for_elem(const Law& law, const ShearModulus& mu, const GrowthKinematics& growth, const Mat3& A,
+                              const Mat3& Ai, const Vec3& n, real_t g, real_t gm, real_t v0, real_t Ja, real_t* out12);
 
 }  // namespace cf

@@ -4,9 +4,10 @@
 /// Element volumes and growth, scattered to nodes:
 ///   vn[i]  += v_e / 4       (v_e = det A / 6, current volume)
 ///   vn0[i] += V0g_e / 4     (V0g = det G V0, det G = g^2 or g^3 when isotropic)
-/// and g_e, gm_e written to E.g, E.gm.  x: #N x 3.
-template <int M>
-inline void volumes_for_elem_batch(const ElemArrays& E, const real_t* x, index_t e0, index_t nb, const ElemScalars& s,
+/// and g_e, gm_e written to E.g, E.gm.  x: #N x 3. The policy is taken by value: a local copy
+/// cannot alias the arrays the loop writes.
+template <class Growth, ScatterMode M>
+inline void volumes_for_elem_batch(const ElemArrays& E, const real_t* x, index_t e0, index_t nb, const Growth growth,
                                    real_t* vn, real_t* vn0) {
   alignas(64) real_t X[12][kElemBatch];
   alignas(64) real_t ov[kElemBatch], ov0[kElemBatch];
@@ -24,25 +25,23 @@ inline void volumes_for_elem_batch(const ElemArrays& E, const real_t* x, index_t
   const real_t* gb = E.grbar + o;
   real_t* gg = E.g + o;
   real_t* gmm = E.gm + o;
-  const real_t sharp = s.sharpness, Hinv = s.Hinv, alpha = s.alpha, iso = s.iso;
 #pragma omp simd
   for (index_t k = 0; k < nb; ++k) {
     const real_t a00 = X[3][k] - X[0][k], a10 = X[4][k] - X[1][k], a20 = X[5][k] - X[2][k];
     const real_t a01 = X[6][k] - X[0][k], a11 = X[7][k] - X[1][k], a21 = X[8][k] - X[2][k];
     const real_t a02 = X[9][k] - X[0][k], a12 = X[10][k] - X[1][k], a22 = X[11][k] - X[2][k];
     const real_t det = a00 * (a11 * a22 - a12 * a21) - a01 * (a10 * a22 - a12 * a20) + a02 * (a10 * a21 - a11 * a20);
-    const real_t gm = gb[k] / (1.0 + exp_vec(sharp * (yb[k] * Hinv - 1.0)));
-    const real_t g = 1.0 + gm * alpha;
+    const real_t gm = growth.cortex_indicator(yb[k], gb[k]);
+    const real_t g = growth.factor(gm);
     gg[k] = g;
     gmm[k] = gm;
-    const real_t gn = 1.0 + iso * (g - 1.0);  // growth factor along n
     ov[k] = det * (1.0 / 24.0);
-    ov0[k] = 0.25 * (g * g * gn) * v0[k];
+    ov0[k] = 0.25 * growth.volume_ratio(g, growth.normal_factor(g)) * v0[k];
   }
   for (index_t k = 0; k < nb; ++k)
     for (int a = 0; a < 4; ++a) {
       const std::size_t n = static_cast<std::size_t>(tt[4 * k + a]);
-      if constexpr (M == kScatterAtomic) {
+      if constexpr (M == ScatterMode::Atomic) {
 #pragma omp atomic
         vn[n] += ov[k];
 #pragma omp atomic
@@ -54,12 +53,60 @@ inline void volumes_for_elem_batch(const ElemArrays& E, const real_t* x, index_t
     }
 }
 
+/// Scalar pass over the batch's flagged tets (flag[k] != 0): the invertible-FEM branch through
+/// the SVD overwrites their lanes of out; counts them (*deg) and the inverted ones (*inv).
+/// X: the batch's gathered corners, Ja: averaged J, Jk: det F.
+template <class Law, class Growth>
+inline void inverted_forces_for_flagged_elems(const ElemArrays& E, index_t e0, index_t nb,
+                                              const real_t (&X)[12][kElemBatch], const real_t* Ja, const real_t* Jk,
+                                              const real_t* flag, const Law& law, const ShearModulus& mu,
+                                              const Growth& growth, real_t (&out)[12][kElemBatch], index_t* inv,
+                                              index_t* deg) {
+  const std::size_t T = E.T;
+  for (index_t k = 0; k < nb; ++k) {
+    if (flag[k] == 0.0) continue;
+    ++*deg;
+    if (Jk[k] <= 0) ++*inv;
+    const std::size_t e = static_cast<std::size_t>(e0) + static_cast<std::size_t>(k);
+    Mat3 A, Ai;
+    for (int r = 0; r < 3; ++r)
+      for (int j = 0; j < 3; ++j) A(r, j) = X[3 * (j + 1) + r][k] - X[r][k];
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) Ai(r, c) = E.a0inv[static_cast<std::size_t>(3 * r + c) * T + e];
+    const Vec3 n(E.nrm[e], E.nrm[T + e], E.nrm[2 * T + e]);
+    real_t o12[12];
+    inverted_forces_for_elem(law, mu, growth, A, Ai, n, E.g[e], E.gm[e], E.v0[e], Ja[k], o12);
+    for (int c = 0; c < 12; ++c) out[c][k] = o12[c];
+  }
+}
+
+/// Adds the batch's per-corner forces out[3 a + d][k] into f (#N x 3), tet by tet, corners
+/// 0..3 in order.
+template <ScatterMode M>
+inline void scatter_forces_for_elem_batch(const index_t* tt, index_t nb, const real_t (&out)[12][kElemBatch],
+                                          real_t* f) {
+  for (index_t k = 0; k < nb; ++k)
+    for (int a = 0; a < 4; ++a) {
+      const std::size_t n = 3 * static_cast<std::size_t>(tt[4 * k + a]);
+      for (int d = 0; d < 3; ++d) {
+        if constexpr (M == ScatterMode::Atomic) {
+#pragma omp atomic
+          f[n + static_cast<std::size_t>(d)] += out[3 * a + d][k];
+        } else {
+          f[n + static_cast<std::size_t>(d)] += out[3 * a + d][k];
+        }
+      }
+    }
+}
+
 /// Element forces, scattered to nodes: f[i] += force on node i (f = -dE/dx), #N x 3.
 /// jn: nodal J (#N); Ja_e = mean over the 4 nodes. *inv += tets with det F <= 0, *deg += tets
-/// in the SVD branch.
-template <int M>
+/// in the SVD branch. The stress is the law's (regular branch: Law::stress_coefficients on the
+/// lanes' scalars; flagged tets: inverted_forces_for_elem).
+template <class Law, class Growth, ScatterMode M>
 inline void forces_for_elem_batch(const ElemArrays& E, const real_t* x, const real_t* jn, index_t e0, index_t nb,
-                                  const ElemScalars& s, real_t* f, index_t* inv, index_t* deg) {
+                                  const Law law, const ShearModulus mu, const Growth growth, real_t* f, index_t* inv,
+                                  index_t* deg) {
   alignas(64) real_t X[12][kElemBatch];
   alignas(64) real_t Ja[kElemBatch], Jk[kElemBatch], flag[kElemBatch];
   alignas(64) real_t out[12][kElemBatch];
@@ -80,7 +127,7 @@ inline void forces_for_elem_batch(const ElemArrays& E, const real_t* x, const re
   const real_t* v0 = E.v0 + o;
   const real_t* gg = E.g + o;
   const real_t* gmm = E.gm + o;
-  const real_t K = s.K, e2 = s.eps * s.eps, mug = s.mu_gray, muw = s.mu_white, iso = s.iso;
+  const real_t e2 = law.eps * law.eps;
 #pragma omp simd
   for (index_t k = 0; k < nb; ++k) {
     // gather inside the simd loop: GCC loads the corners straight into vector lanes instead of
@@ -99,9 +146,8 @@ inline void forces_for_elem_batch(const ElemArrays& E, const real_t* x, const re
     const real_t A00 = X[3][k] - X[0][k], A10 = X[4][k] - X[1][k], A20 = X[5][k] - X[2][k];
     const real_t A01 = X[6][k] - X[0][k], A11 = X[7][k] - X[1][k], A21 = X[8][k] - X[2][k];
     const real_t A02 = X[9][k] - X[0][k], A12 = X[10][k] - X[1][k], A22 = X[11][k] - X[2][k];
-    const real_t g = gg[k], ig = 1.0 / g, gn = 1.0 + iso * (g - 1.0);
-    // 1/gn without a division: gn is g (isotropic, iso = 1) or 1 (iso = 0); exact either way
-    const real_t sn = (iso * ig + (1.0 - iso)) - ig;  // G^-1 = I/g + sn n n^T
+    const real_t g = gg[k], ig = 1.0 / g, gn = growth.normal_factor(g);
+    const real_t sn = growth.inverse_normal_coefficient(ig);  // G^-1 = I/g + sn n n^T
     const real_t nx = n0[k], ny = n1[k], nz = n2[k];
     const real_t i00 = ai0[k], i01 = ai1[k], i02 = ai2[k];
     const real_t i10 = ai3[k], i11 = ai4[k], i12 = ai5[k];
@@ -139,15 +185,30 @@ inline void forces_for_elem_batch(const ElemArrays& E, const real_t* x, const re
     // J in the regular lanes, 1 in the flagged ones (keeps them finite). Arithmetic blend, not
     // a select: GCC does not if-convert a select that feeds the float->int conversions below.
     const real_t Js = fr * J + (1.0 - fr);
-    const real_t y = inv_cbrt_vec(Js);
     const real_t trB = B00 + B11 + B22 + 3.0 * e2;
-    const real_t mu = muw + (mug - muw) * gmm[k];
-    const real_t c1 = mu * y * y;                                                // mu J^{-2/3}
-    const real_t cc = K * (Ja[k] - 1.0) - c1 * trB * (y * y * y) * (1.0 / 3.0);  // coefficient of cof F (y^3 = 1/J)
-    const real_t P00 = c1 * F00 + cc * C00, P01 = c1 * F01 + cc * C01, P02 = c1 * F02 + cc * C02;
-    const real_t P10 = c1 * F10 + cc * C10, P11 = c1 * F11 + cc * C11, P12 = c1 * F12 + cc * C12;
-    const real_t P20 = c1 * F20 + cc * C20, P21 = c1 * F21 + cc * C21, P22 = c1 * F22 + cc * C22;
-    const real_t mV = -(g * g * gn * v0[k]);  // -V0g
+    RegularInvariants inv_k{inv_cbrt_vec(Js), trB, 0.0};
+    if constexpr (Law::kUsesI2) {
+      const real_t b00 = B00 + e2, b11 = B11 + e2, b22 = B22 + e2;
+      inv_k.I2 = 0.5 * (trB * trB - (b00 * b00 + b11 * b11 + b22 * b22 + 2.0 * (B01 * B01 + B02 * B02 + B12 * B12)));
+    }
+    const StressCoefficients sc = law.stress_coefficients(inv_k, mu(gmm[k]), Ja[k]);
+    const real_t ka = sc.a, kc = sc.c;
+    real_t P00 = ka * F00 + kc * C00, P01 = ka * F01 + kc * C01, P02 = ka * F02 + kc * C02;
+    real_t P10 = ka * F10 + kc * C10, P11 = ka * F11 + kc * C11, P12 = ka * F12 + kc * C12;
+    real_t P20 = ka * F20 + kc * C20, P21 = ka * F21 + kc * C21, P22 = ka * F22 + kc * C22;
+    if constexpr (Law::kUsesI2) {  // + b B F, B = F F^T (symmetric: B10 = B01, ...)
+      const real_t kb = sc.b, b00 = B00 + e2, b11 = B11 + e2, b22 = B22 + e2;
+      P00 += kb * (b00 * F00 + B01 * F10 + B02 * F20);
+      P01 += kb * (b00 * F01 + B01 * F11 + B02 * F21);
+      P02 += kb * (b00 * F02 + B01 * F12 + B02 * F22);
+      P10 += kb * (B01 * F00 + b11 * F10 + B12 * F20);
+      P11 += kb * (B01 * F01 + b11 * F11 + B12 * F21);
+      P12 += kb * (B01 * F02 + b11 * F12 + B12 * F22);
+      P20 += kb * (B02 * F00 + B12 * F10 + b22 * F20);
+      P21 += kb * (B02 * F01 + B12 * F11 + b22 * F21);
+      P22 += kb * (B02 * F02 + B12 * F12 + b22 * F22);
+    }
+    const real_t mV = -(growth.volume_ratio(g, gn) * v0[k]);  // -V0g
     // force on node j+1 = -V0g (P M^T) column j = -V0g sum_c P[r][c] M[j][c]
     const real_t f10 = mV * (P00 * M00 + P01 * M01 + P02 * M02), f11 = mV * (P10 * M00 + P11 * M01 + P12 * M02),
                  f12 = mV * (P20 * M00 + P21 * M01 + P22 * M02);
@@ -168,32 +229,20 @@ inline void forces_for_elem_batch(const ElemArrays& E, const real_t* x, const re
     out[10][k] = f31;
     out[11][k] = f32;
   }
-  // Scalar pass over flagged tets: invertible-FEM branch through the SVD.
-  for (index_t k = 0; k < nb; ++k) {
-    if (flag[k] == 0.0) continue;
-    ++*deg;
-    if (Jk[k] <= 0) ++*inv;
-    const std::size_t e = o + static_cast<std::size_t>(k);
-    Mat3 A, Ai;
-    for (int r = 0; r < 3; ++r)
-      for (int j = 0; j < 3; ++j) A(r, j) = X[3 * (j + 1) + r][k] - X[r][k];
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) Ai(r, c) = E.a0inv[static_cast<std::size_t>(3 * r + c) * T + e];
-    const Vec3 n(E.nrm[e], E.nrm[T + e], E.nrm[2 * T + e]);
-    real_t o12[12];
-    inverted_forces_for_elem(A, Ai, n, E.g[e], E.gm[e], E.v0[e], Ja[k], s, o12);
-    for (int c = 0; c < 12; ++c) out[c][k] = o12[c];
-  }
-  for (index_t k = 0; k < nb; ++k)
-    for (int a = 0; a < 4; ++a) {
-      const std::size_t n = 3 * static_cast<std::size_t>(tt[4 * k + a]);
-      for (int d = 0; d < 3; ++d) {
-        if constexpr (M == kScatterAtomic) {
-#pragma omp atomic
-          f[n + static_cast<std::size_t>(d)] += out[3 * a + d][k];
-        } else {
-          f[n + static_cast<std::size_t>(d)] += out[3 * a + d][k];
-        }
-      }
-    }
+  inverted_forces_for_flagged_elems(E, e0, nb, X, Ja, Jk, flag, law, mu, growth, out, inv, deg);
+  scatter_forces_for_elem_batch<M>(tt, nb, out, f);
+}
+
+/// The kernels behind one signature each, for the step's per-evaluation function pointers:
+/// the law is built from its parameters, the growth kinematics is GrowthKinematics.
+template <ScatterMode M>
+void volumes_for_elem_batch_entry(const ElemArrays& E, const real_t* x, index_t e0, index_t nb, const ElemPhysics& ph,
+                                  real_t* vn, real_t* vn0) {
+  volumes_for_elem_batch<GrowthKinematics, M>(E, x, e0, nb, ph.growth, vn, vn0);
+}
+template <class Law, ScatterMode M>
+void forces_for_elem_batch_entry(const ElemArrays& E, const real_t* x, const real_t* jn, index_t e0, index_t nb,
+                                 const ElemPhysics& ph, real_t* f, index_t* inv, index_t* deg) {
+  forces_for_elem_batch<Law, GrowthKinematics, M>(E, x, jn, e0, nb, Law::from(ph.material), ph.mu, ph.growth, f, inv,
+                                                  deg);
 }

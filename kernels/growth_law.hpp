@@ -8,11 +8,17 @@
 //   g_e      = 1 + gm_e alpha(t);  G_e = g_e I + (1 - g_e) n_e n_e^T;  det G = g^2
 //   G^-1     = (1/g) I + (1 - 1/g) n n^T
 // Lengths in normalised units (largest half-extent of the brain = 1); t dimensionless.
+#include <Eigen/Dense>
 #include <cmath>
 
+#include "kernels/fast_math.hpp"
 #include "kernels/types.hpp"
 
 namespace cf {
+
+/// Normal growth: Tangential (model.md: G = g I + (1-g) n n^T, det G = g^2) or Isotropic
+/// (G = g I, det G = g^3; a test/verification mode).
+enum class GrowthMode { Tangential, Isotropic };
 
 struct GrowthLaw {
   real_t alpha0 = 0.0;
@@ -24,6 +30,39 @@ struct GrowthLaw {
 
   real_t alpha(real_t t) const { return enabled ? alpha0 + alpha1 * t : 0.0; }
   real_t H(real_t t) const { return H0 + H1 * t; }
+};
+
+/// Growth kinematics of one evaluation at time t, the same for every tet: the policy the
+/// element kernels, the inverted branch and the energy call (plain inline scalar functions,
+/// callable inside `omp simd` loops). The growth factor along n is g_n = 1 + iso (g - 1):
+/// 1 (tangential) or g (isotropic), so one code path serves both modes.
+struct GrowthKinematics {
+  real_t alpha = 0;      ///< alpha(t)
+  real_t Hinv = 1;       ///< 1 / H(t)
+  real_t sharpness = 0;  ///< logistic sharpness of gm
+  real_t iso = 0;        ///< 1: isotropic growth (G = g I), 0: tangential
+
+  static GrowthKinematics at(const GrowthLaw& law, GrowthMode mode, real_t t) {
+    return {law.alpha(t), 1.0 / law.H(t), law.sharpness, mode == GrowthMode::Isotropic ? 1.0 : 0.0};
+  }
+  /// Cortex indicator gm from the tet's mean depth and mean core mask.
+  CF_SIMD_INLINE real_t cortex_indicator(real_t ybar, real_t grbar) const {
+    return grbar / (1.0 + exp_vec(sharpness * (ybar * Hinv - 1.0)));
+  }
+  /// Tangential growth factor g = 1 + gm alpha(t).
+  CF_SIMD_INLINE real_t factor(real_t gm) const { return 1.0 + gm * alpha; }
+  /// Growth factor along the normal, g_n.
+  CF_SIMD_INLINE real_t normal_factor(real_t g) const { return 1.0 + iso * (g - 1.0); }
+  /// det G = g^2 g_n (grown reference volume V0g = det G V0).
+  CF_SIMD_INLINE static real_t volume_ratio(real_t g, real_t gn) { return g * g * gn; }
+  /// s in G^-1 = I/g + s n n^T, s = 1/g_n - 1/g, from ig = 1/g without a division (g_n is g
+  /// or 1: exact either way).
+  CF_SIMD_INLINE real_t inverse_normal_coefficient(real_t ig) const { return (iso * ig + (1.0 - iso)) - ig; }
+  /// G^-1 = (1/g) I + (1/g_n - 1/g) n n^T as a matrix (scalar paths: inverted branch, energy).
+  Eigen::Matrix<real_t, 3, 3> inverse(const Eigen::Matrix<real_t, 3, 1>& n, real_t g) const {
+    const real_t gn = normal_factor(g);
+    return (1.0 / g) * Eigen::Matrix<real_t, 3, 3>::Identity() + (1.0 / gn - 1.0 / g) * n * n.transpose();
+  }
 };
 
 /// Non-growing core (model.md §3): r = |((x + cx) sx, y, z + cz)| with the reference values

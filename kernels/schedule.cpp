@@ -22,6 +22,17 @@ const char* scatter_variant_name(ScatterVariant v) {
   return "?";
 }
 
+ScatterMode scatter_mode(ScatterVariant v) {
+  switch (v) {
+    case ScatterVariant::Atomic:
+      return ScatterMode::Atomic;
+    case ScatterVariant::ThreadBuffers:
+      return ScatterMode::ThreadBuffers;
+    default:
+      return ScatterMode::Direct;
+  }
+}
+
 bool parse_scatter_variant(const std::string& s, ScatterVariant* out) {
   for (ScatterVariant v : {ScatterVariant::BlockColoured, ScatterVariant::ElementColoured, ScatterVariant::Atomic,
                            ScatterVariant::ThreadBuffers, ScatterVariant::Serial}) {
@@ -35,15 +46,13 @@ bool parse_scatter_variant(const std::string& s, ScatterVariant* out) {
 
 namespace {
 
-// Greedy colouring of "items" (blocks or tets), each a set of nodes given by node lists.
-// item_nodes(i, f) calls f(node) for every node of item i. Returns colour per item.
-// Conflict detection: for each node, the last item (in colouring order) of each colour that
-// touched it is not needed; we keep per node a bitmask-free list via "node_colour_mask":
-// colours used at node as a 64-bit mask plus an overflow vector when > 64 colours.
+// Greedy colouring of "items" (blocks or tets), each a set of nodes: item_nodes(i, f) calls
+// f(node) for every node of item i. Items are coloured in index order, each with the smallest
+// colour not yet present at any of its nodes. Returns the colour per item.
 template <class ItemNodes>
 std::vector<index_t> greedy_colour(index_t num_items, index_t num_nodes, ItemNodes item_nodes) {
-  // used[node] holds the set of colours already present at the node, as a sorted small vector
-  // stored in a flat CSR-free way: vector<vector> is fine here (setup only).
+  // used[node]: the colours already present at the node, in order of first use (a short
+  // vector per node: setup only).
   std::vector<std::vector<index_t>> used(static_cast<size_t>(num_nodes));
   std::vector<index_t> colour(static_cast<size_t>(num_items), 0);
   std::vector<char> forbidden;

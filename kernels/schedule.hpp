@@ -32,6 +32,12 @@ enum class ScatterVariant {
   Serial,           ///< one thread, tets in order: the reference assembly of the tests
 };
 
+/// How the element kernels add their per-node results, which follows from the variant: plain
+/// `+=` into the shared nodal arrays (coloured and serial schedules), `omp atomic` adds, or
+/// plain `+=` into the thread's own buffers that a node loop then reduces in thread order.
+enum class ScatterMode { Direct, Atomic, ThreadBuffers };
+ScatterMode scatter_mode(ScatterVariant v);
+
 const char* scatter_variant_name(ScatterVariant v);
 /// Parses "block", "element", "atomic", "thread-buffers", "serial"; returns false if unknown.
 bool parse_scatter_variant(const std::string& s, ScatterVariant* out);

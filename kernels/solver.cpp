@@ -10,15 +10,32 @@
 
 #include "kernels/elem_kernels.hpp"
 #include "kernels/fast_math.hpp"
+#include "kernels/laws.hpp"
 
 namespace cf {
 
 namespace {
-constexpr index_t kBatch = kElemBatch;
-enum Mode : int { kDirect = kScatterDirect, kAtomic = kScatterAtomic, kThreadBuf = 2 };
 bool cpu_has_avx512();
 bool cpu_has_avx2();
 }  // namespace
+
+const char* kernel_isa_name(KernelIsa isa) {
+  switch (isa) {
+    case KernelIsa::Avx512:
+      return "avx512";
+    case KernelIsa::Avx2:
+      return "avx2";
+    case KernelIsa::Baseline:
+      break;
+  }
+  return "baseline";
+}
+
+const char* step_phase_name(StepPhase p) {
+  static constexpr const char* kNames[kNumStepPhases] = {"volumes", "nodal_j", "forces",
+                                                         "contact", "update",  "rebuild"};
+  return kNames[static_cast<int>(p)];
+}
 
 real_t SolverParams::time_step() const { return dt > 0 ? dt : dt_factor * a * std::sqrt(rho / law.K); }
 
@@ -35,6 +52,8 @@ GrowthSolver::GrowthSolver(const SolverMesh& m, const SolverParams& params) : p_
       throw std::invalid_argument("solver mesh: tet node index out of range: " + std::to_string(i));
   if (!(p_.rho > 0) || !(p_.law.K > 0) || !(p_.a > 0) || !(p_.law.eps > 0) || p_.gamma < 0)
     throw std::invalid_argument("solver parameters: rho, K, a, eps must be > 0 and gamma >= 0");
+  if (p_.law.kind == MaterialLaw::MooneyRivlin && !(p_.law.mr_beta >= 0 && p_.law.mr_beta <= 1))
+    throw std::invalid_argument("solver parameters: the Mooney-Rivlin fraction mr_beta must be in [0, 1]");
 
   switch (p_.scatter) {
     case ScatterVariant::BlockColoured:
@@ -106,28 +125,15 @@ GrowthSolver::GrowthSolver(const SolverMesh& m, const SolverParams& params) : p_
   blk_inv_.assign(static_cast<size_t>(sched_.num_blocks()), 0);
   blk_deg_.assign(static_cast<size_t>(sched_.num_blocks()), 0);
   dt_ = p_.time_step();
-  isa_ = p_.allow_avx512 && cpu_has_avx512() ? 2 : p_.allow_avx2 && cpu_has_avx2() ? 1 : 0;
+  isa_ = p_.allow_avx512 && cpu_has_avx512() ? KernelIsa::Avx512
+         : p_.allow_avx2 && cpu_has_avx2()   ? KernelIsa::Avx2
+                                             : KernelIsa::Baseline;
   if (p_.contact.enabled && !m.surf_to_node.empty())
     contact_.init(m.surf_to_node, m.surf_faces, x_.data(), p_.a, p_.contact);
   compute_forces();
 }
 
 // ------------------------------------------------------------------ element batch kernels
-
-void inverted_forces_for_elem(const Mat3& A, const Mat3& Ai, const Vec3& n, real_t g, real_t gm, real_t v0, real_t Ja,
-                              const ElemScalars& s, real_t* out12) {
-  const real_t gn = 1.0 + s.iso * (g - 1.0);
-  const Mat3 Ginv = (1.0 / g) * Mat3::Identity() + (1.0 / gn - 1.0 / g) * n * n.transpose();
-  const Mat3 Mm = Ai * Ginv;
-  const real_t mu = s.mu_white + (s.mu_gray - s.mu_white) * gm;
-  const NeoHookean law{s.K, s.eps};
-  const Mat3 P = law.stress_inverted(A * Mm, mu, Ja);
-  const Mat3 Fo = -(g * g * gn * v0) * P * Mm.transpose();  // columns: forces on nodes 1..3
-  for (int r = 0; r < 3; ++r) {
-    out12[r] = -(Fo(r, 0) + Fo(r, 1) + Fo(r, 2));
-    for (int j = 0; j < 3; ++j) out12[3 * (j + 1) + r] = Fo(r, j);
-  }
-}
 
 namespace kbase {
 #include "kernels/elem_kernels.inl"
@@ -170,46 +176,90 @@ bool cpu_has_avx2() {
   return __builtin_cpu_supports("avx2");
 }
 
-// Dispatch to one instruction-set build; separate functions so each carries its target.
-template <int M>
-void volumes_batch_m(int isa, const ElemArrays& E, const real_t* x, index_t e0, index_t nb, const ElemScalars& s,
-                     real_t* vn, real_t* vn0) {
-  if (isa == 2)
-    kavx512::volumes_for_elem_batch<M>(E, x, e0, nb, s, vn, vn0);
-  else if (isa == 1)
-    kavx2::volumes_for_elem_batch<M>(E, x, e0, nb, s, vn, vn0);
-  else
-    kbase::volumes_for_elem_batch<M>(E, x, e0, nb, s, vn, vn0);
+/// One batch of the volume / force kernel (elem_kernels.inl), one signature for every ISA,
+/// scatter mode and law.
+using VolumesBatchFn = void (*)(const ElemArrays&, const real_t* x, index_t e0, index_t nb, const ElemPhysics&,
+                                real_t* vn, real_t* vn0);
+using ForcesBatchFn = void (*)(const ElemArrays&, const real_t* x, const real_t* jn, index_t e0, index_t nb,
+                               const ElemPhysics&, real_t* f, index_t* inv, index_t* deg);
+struct ElemKernels {
+  VolumesBatchFn volumes;
+  ForcesBatchFn forces;
+};
+
+template <class Law, ScatterMode M>
+ElemKernels elem_kernels_for(KernelIsa isa) {
+  switch (isa) {
+    case KernelIsa::Avx512:
+      return {kavx512::volumes_for_elem_batch_entry<M>, kavx512::forces_for_elem_batch_entry<Law, M>};
+    case KernelIsa::Avx2:
+      return {kavx2::volumes_for_elem_batch_entry<M>, kavx2::forces_for_elem_batch_entry<Law, M>};
+    case KernelIsa::Baseline:
+      break;
+  }
+  return {kbase::volumes_for_elem_batch_entry<M>, kbase::forces_for_elem_batch_entry<Law, M>};
 }
-template <int M>
-void forces_batch_m(int isa, const ElemArrays& E, const real_t* x, const real_t* jn, index_t e0, index_t nb,
-                    const ElemScalars& s, real_t* f, index_t* inv, index_t* deg) {
-  if (isa == 2)
-    kavx512::forces_for_elem_batch<M>(E, x, jn, e0, nb, s, f, inv, deg);
-  else if (isa == 1)
-    kavx2::forces_for_elem_batch<M>(E, x, jn, e0, nb, s, f, inv, deg);
-  else
-    kbase::forces_for_elem_batch<M>(E, x, jn, e0, nb, s, f, inv, deg);
+
+/// The kernels of one evaluation. Thread buffers are plain adds into the thread's own arrays.
+ElemKernels select_elem_kernels(KernelIsa isa, ScatterMode mode, const MaterialParams& m) {
+  return with_material_law(m, [&](auto law) {
+    using Law = decltype(law);
+    return mode == ScatterMode::Atomic ? elem_kernels_for<Law, ScatterMode::Atomic>(isa)
+                                       : elem_kernels_for<Law, ScatterMode::Direct>(isa);
+  });
 }
-void volumes_batch(int isa, int mode, const ElemArrays& E, const real_t* x, index_t e0, index_t nb,
-                   const ElemScalars& s, real_t* vn, real_t* vn0) {
-  if (mode == kScatterAtomic)
-    volumes_batch_m<kScatterAtomic>(isa, E, x, e0, nb, s, vn, vn0);
-  else
-    volumes_batch_m<kScatterDirect>(isa, E, x, e0, nb, s, vn, vn0);
-}
-void forces_batch(int isa, int mode, const ElemArrays& E, const real_t* x, const real_t* jn, index_t e0, index_t nb,
-                  const ElemScalars& s, real_t* f, index_t* inv, index_t* deg) {
-  if (mode == kScatterAtomic)
-    forces_batch_m<kScatterAtomic>(isa, E, x, jn, e0, nb, s, f, inv, deg);
-  else
-    forces_batch_m<kScatterDirect>(isa, E, x, jn, e0, nb, s, f, inv, deg);
-}
-/// Length of the batch starting at e: at most kBatch tets, never past `end`.
-inline index_t batch_len(index_t e, index_t end) { return std::min<index_t>(kBatch, end - e); }
+
+/// Length of the batch starting at e: at most kElemBatch tets, never past `end`.
+inline index_t batch_len(index_t e, index_t end) { return std::min<index_t>(kElemBatch, end - e); }
+
+/// Wall time per phase, kept by the master thread: lap(p) adds the time since the last lap to
+/// slot p. Called by every thread (the other threads do nothing).
+class PhaseClock {
+ public:
+  explicit PhaseClock(PhaseTimes* acc) : acc_(acc) {
+#pragma omp master
+    last_ = omp_get_wtime();
+  }
+  void lap(StepPhase p) {
+#pragma omp master
+    {
+      const double now = omp_get_wtime();
+      (*acc_)[p] += now - last_;
+      last_ = now;
+    }
+  }
+
+ private:
+  PhaseTimes* acc_;
+  double last_ = 0;
+};
 }  // namespace
 
 // ------------------------------------------------------------------ the step
+
+/// What every phase of one evaluation reads. The evaluation writes buffer w = cur ^ 1 (vn, vn0,
+/// f below); its node update zeroes buffer cur (the *_next arrays) for the next step.
+struct GrowthSolver::StepContext {
+  bool update;          // move the nodes (step) or only evaluate (compute_forces)
+  bool zero_first;      // buffer w is not yet zero (first evaluation after construction / set_state)
+  bool contact;         // contact forces on
+  int nthreads;         // threads of the region
+  ScatterMode mode;     // how the element kernels add into nodes
+  ElemKernels kernels;  // batch kernels for this ISA, mode and law
+  ElemArrays elems;
+  ElemPhysics physics;
+  int w;  // buffer written by this evaluation
+  real_t *vn, *vn0, *f;
+  real_t *vn_next, *vn0_next, *f_next;
+  std::vector<int> thr_moved;  // per thread: a surface vertex moved past the rebuild threshold
+  PhaseTimes times;            // this evaluation's phase times (master thread)
+};
+
+/// The nodal arrays one thread's element kernels add into: the shared buffer w, or the
+/// thread's own slice of tbuf_ (ThreadBuffers).
+struct GrowthSolver::ScatterTargets {
+  real_t *vn, *vn0, *f;
+};
 
 int GrowthSolver::threads_for_run() const {
   int n = p_.scatter == ScatterVariant::Serial ? 1 : omp_get_max_threads();
@@ -217,200 +267,224 @@ int GrowthSolver::threads_for_run() const {
   return n;
 }
 
-void GrowthSolver::run_step_region(bool update) {
-  const int mode = p_.scatter == ScatterVariant::Atomic          ? kAtomic
-                   : p_.scatter == ScatterVariant::ThreadBuffers ? kThreadBuf
-                                                                 : kDirect;
-  const int nthreads = threads_for_run();
-  const size_t N = static_cast<size_t>(nn_);
-  if (mode == kThreadBuf && tbuf_threads_ != nthreads) {
-    tbuf_.assign(static_cast<size_t>(nthreads) * 5 * N, 0.0);
-    tbuf_threads_ = nthreads;
+GrowthSolver::StepContext GrowthSolver::make_step_context(bool update) {
+  StepContext c;
+  c.update = update;
+  c.zero_first = !next_zeroed_;
+  c.contact = contact_.enabled();
+  c.nthreads = threads_for_run();
+  c.mode = scatter_mode(p_.scatter);
+  c.kernels = select_elem_kernels(isa_, c.mode, p_.law);
+  c.elems = {tets_.data(), a0inv_.data(),           v0_.data(), nrm_.data(), ybar_.data(), grbar_.data(), g_.data(),
+             gm_.data(),   static_cast<size_t>(nt_)};
+  c.physics = {p_.law, ShearModulus{p_.mu_gray, p_.mu_white}, GrowthKinematics::at(p_.growth, p_.growth_mode, t_)};
+  c.w = cur_ ^ 1;
+  c.vn = vn_[c.w].data();
+  c.vn0 = vn0_[c.w].data();
+  c.f = f_[c.w].data();
+  c.vn_next = vn_[cur_].data();
+  c.vn0_next = vn0_[cur_].data();
+  c.f_next = f_[cur_].data();
+  c.thr_moved.assign(static_cast<size_t>(c.nthreads), 0);
+
+  const size_t N = static_cast<size_t>(nn_), nthr = static_cast<size_t>(c.nthreads);
+  if (c.mode == ScatterMode::ThreadBuffers && tbuf_threads_ != c.nthreads) {
+    tbuf_.assign(nthr * 5 * N, 0.0);
+    tbuf_threads_ = c.nthreads;
   }
-  thr_vmax_.assign(static_cast<size_t>(nthreads), 0.0);
-  thr_jmin_.assign(static_cast<size_t>(nthreads), std::numeric_limits<real_t>::infinity());
-  thr_bad_.assign(static_cast<size_t>(nthreads), 0);
-  std::vector<int> thr_moved(static_cast<size_t>(nthreads), 0);
+  thr_vmax_.assign(nthr, 0.0);
+  thr_jmin_.assign(nthr, std::numeric_limits<real_t>::infinity());
+  thr_bad_.assign(nthr, 0);
   std::fill(blk_inv_.begin(), blk_inv_.end(), 0);
   std::fill(blk_deg_.begin(), blk_deg_.end(), 0);
+  return c;
+}
 
-  const ElemScalars sc{p_.growth.alpha(t_),
-                       1.0 / p_.growth.H(t_),
-                       p_.growth.sharpness,
-                       p_.growth_mode == GrowthMode::Isotropic ? 1.0 : 0.0,
-                       p_.law.K,
-                       p_.law.eps,
-                       p_.mu_gray,
-                       p_.mu_white};
-  const ElemArrays EA{tets_.data(), a0inv_.data(), v0_.data(),
-                      nrm_.data(),  ybar_.data(),  grbar_.data(),
-                      g_.data(),    gm_.data(),    static_cast<size_t>(nt_)};
-  const real_t* xp = x_.data();
-  const int isa = isa_;
-  const real_t dt = dt_, rho = p_.rho, gamma = p_.gamma;
-  const bool do_contact = contact_.enabled();
-  double tm[6] = {0, 0, 0, 0, 0, 0};
-  const ElemSchedule& S = sched_;
-  // This evaluation writes buffer w; its node update zeroes the other one for the next step.
-  const int w = cur_ ^ 1;
-  const bool zero_first = !next_zeroed_;
-  real_t* vnw = vn_[w].data();
-  real_t* vn0w = vn0_[w].data();
-  real_t* fw = f_[w].data();
-  real_t* vnz = vn_[cur_].data();
-  real_t* vn0z = vn0_[cur_].data();
-  real_t* fz = f_[cur_].data();
-
-#pragma omp parallel num_threads(nthreads)
+void GrowthSolver::run_step_region(bool update) {
+  StepContext c = make_step_context(update);
+#pragma omp parallel num_threads(c.nthreads)
   {
-    const int tid = omp_get_thread_num();
-    const int nthr = omp_get_num_threads();
-    double tl = 0;
-#pragma omp master
-    tl = omp_get_wtime();
-    auto lap = [&](int phase) {
-#pragma omp master
-      {
-        const double now = omp_get_wtime();
-        tm[phase] += now - tl;
-        tl = now;
-      }
-    };
-    real_t* my_vn = vnw;
-    real_t* my_vn0 = vn0w;
-    real_t* my_f = fw;
-    if (mode == kThreadBuf) {
-      real_t* base = &tbuf_[static_cast<size_t>(tid) * 5 * N];
-      std::fill(base, base + 5 * N, 0.0);
-      my_vn = base;
-      my_vn0 = base + N;
-      my_f = base + 2 * N;
-    }
-    if (zero_first) {  // first evaluation after construction / compute_forces / set_state
-#pragma omp for schedule(static)
-      for (index_t i = 0; i < nn_; ++i) {
-        const size_t I = static_cast<size_t>(i);
-        vnw[I] = 0;
-        vn0w[I] = 0;
-        fw[3 * I] = fw[3 * I + 1] = fw[3 * I + 2] = 0;
-      }
-    }
-    // ---- phase 1: element volumes, growth factors -> nodal volumes
-    for (index_t c = 0; c < S.num_colours(); ++c) {
-#pragma omp for schedule(static)
-      for (index_t ib = S.colour_begin[static_cast<size_t>(c)]; ib < S.colour_begin[static_cast<size_t>(c) + 1]; ++ib) {
-        const index_t b = S.colour_blocks[static_cast<size_t>(ib)];
-        const index_t end = S.block_begin[static_cast<size_t>(b) + 1];
-        for (index_t e = S.block_begin[static_cast<size_t>(b)]; e < end;) {
-          const index_t nb = batch_len(e, end);
-          volumes_batch(isa, mode, EA, xp, e, nb, sc, my_vn, my_vn0);
-          e += nb;
-        }
-      }
-    }
-    if (mode == kThreadBuf) {
-#pragma omp for schedule(static)
-      for (index_t i = 0; i < nn_; ++i) {
-        real_t a = 0, b = 0;
-        for (int t = 0; t < nthr; ++t) {
-          a += tbuf_[static_cast<size_t>(t) * 5 * N + static_cast<size_t>(i)];
-          b += tbuf_[static_cast<size_t>(t) * 5 * N + N + static_cast<size_t>(i)];
-        }
-        vnw[static_cast<size_t>(i)] = a;
-        vn0w[static_cast<size_t>(i)] = b;
-      }
-    }
-    lap(0);
-    // ---- nodal J (the element forces read it at all 4 nodes)
-    {
-      real_t jmin = std::numeric_limits<real_t>::infinity();
-#pragma omp for schedule(static)
-      for (index_t i = 0; i < nn_; ++i) {
-        const size_t I = static_cast<size_t>(i);
-        const real_t j = vnw[I] / vn0w[I];
-        jn_[I] = j;
-        jmin = std::min(jmin, j);
-      }
-      thr_jmin_[static_cast<size_t>(tid)] = jmin;
-    }
-    lap(1);
-    // ---- phase 2: contact pair forces (reads x and the complete vn0 only; writes per-pair
-    // slots, so no barrier is needed before the element forces)
-    if (do_contact) contact_.compute_pair_forces_for_surf_verts(xp, vn0w, gr_.data(), rho, p_.law.K, dt, true);
-    lap(3);
-    // ---- phase 3: element stresses -> nodal forces (nodal J formed per tet from vn/vn0)
-    for (index_t c = 0; c < S.num_colours(); ++c) {
-#pragma omp for schedule(static)
-      for (index_t ib = S.colour_begin[static_cast<size_t>(c)]; ib < S.colour_begin[static_cast<size_t>(c) + 1]; ++ib) {
-        const index_t b = S.colour_blocks[static_cast<size_t>(ib)];
-        const index_t end = S.block_begin[static_cast<size_t>(b) + 1];
-        index_t* inv = &blk_inv_[static_cast<size_t>(b)];
-        index_t* deg = &blk_deg_[static_cast<size_t>(b)];
-        for (index_t e = S.block_begin[static_cast<size_t>(b)]; e < end;) {
-          const index_t nb = batch_len(e, end);
-          forces_batch(isa, mode, EA, xp, jn_.data(), e, nb, sc, my_f, inv, deg);
-          e += nb;
-        }
-      }
-    }
-    if (mode == kThreadBuf) {
-#pragma omp for schedule(static)
-      for (index_t i = 0; i < nn_; ++i)
-        for (int d = 0; d < 3; ++d) {
-          real_t a = 0;
-          for (int t = 0; t < nthr; ++t)
-            a += tbuf_[static_cast<size_t>(t) * 5 * N + 2 * N + 3 * static_cast<size_t>(i) + d];
-          fw[3 * static_cast<size_t>(i) + d] = a;
-        }
-    }
-    lap(2);
-    // ---- phase 4: contact sums into f (every element force is in: barrier above)
-    if (do_contact) contact_.add_forces_for_surf_verts(xp, p_.law.K, fw);
-    lap(3);
-    // ---- phase 5: nodal J; semi-implicit Euler; zero the other buffer for the next step
-    {
-      real_t vmax2 = 0;
-      index_t bad = 0;
-      if (update) {
-#pragma omp for schedule(static) nowait
-        for (index_t i = 0; i < nn_; ++i) {
-          const size_t I = static_cast<size_t>(i);
-          const real_t vol0 = vn0w[I];
-          const real_t inv_m = dt / (rho * vol0);
-          real_t sp2 = 0;
-          bool ok = true;
-          for (int d = 0; d < 3; ++d) {
-            real_t& vv = v_[3 * I + static_cast<size_t>(d)];
-            vv += (fw[3 * I + static_cast<size_t>(d)] - gamma * vol0 * vv) * inv_m;
-            real_t& xx = x_[3 * I + static_cast<size_t>(d)];
-            xx += vv * dt;
-            sp2 += vv * vv;
-            ok = ok && std::isfinite(vv) && std::isfinite(xx);
-          }
-          if (!ok) ++bad;
-          vmax2 = std::max(vmax2, sp2);
-          vnz[I] = 0;
-          vn0z[I] = 0;
-          fz[3 * I] = fz[3 * I + 1] = fz[3 * I + 2] = 0;
-        }
-      }
-      thr_vmax_[static_cast<size_t>(tid)] = vmax2;
-      thr_bad_[static_cast<size_t>(tid)] = bad;
-    }
-    // the surface-vertex loop reads x of other threads' nodes: wait for the update
-    if (update && do_contact) {
-#pragma omp barrier
-      contact_.mark_moved_for_surf_verts(x_.data(), &thr_moved[static_cast<size_t>(tid)]);
-    }
-    lap(4);
+    PhaseClock clock(&c.times);
+    const ScatterTargets out = scatter_targets_for_thread(c);
+    if (c.zero_first) zero_buffers_for_nodes(c);
+    volumes_for_elems(c, out);
+    if (c.mode == ScatterMode::ThreadBuffers) reduce_thread_volumes_for_nodes(c);
+    clock.lap(StepPhase::Volumes);
+    nodal_j_for_nodes(c);
+    clock.lap(StepPhase::NodalJ);
+    if (c.contact) contact_pair_forces_for_surf_verts(c);
+    clock.lap(StepPhase::Contact);
+    forces_for_elems(c, out);
+    if (c.mode == ScatterMode::ThreadBuffers) reduce_thread_forces_for_nodes(c);
+    clock.lap(StepPhase::Forces);
+    if (c.contact) contact_forces_for_surf_verts(c);
+    clock.lap(StepPhase::Contact);
+    update_for_nodes(c);
+    if (c.update && c.contact) moved_check_for_surf_verts(c);
+    clock.lap(StepPhase::Update);
   }
-  cur_ = w;
-  next_zeroed_ = update;
-  times_.volumes += tm[0];
-  times_.nodal_j += tm[1];
-  times_.forces += tm[2];
-  times_.contact += tm[3];
-  times_.update += tm[4];
+  finish_step(c);
+}
+
+GrowthSolver::ScatterTargets GrowthSolver::scatter_targets_for_thread(const StepContext& c) {
+  if (c.mode != ScatterMode::ThreadBuffers) return {c.vn, c.vn0, c.f};
+  const size_t N = static_cast<size_t>(nn_);
+  real_t* base = &tbuf_[static_cast<size_t>(omp_get_thread_num()) * 5 * N];
+  std::fill(base, base + 5 * N, 0.0);
+  return {base, base + N, base + 2 * N};
+}
+
+void GrowthSolver::zero_buffers_for_nodes(const StepContext& c) {
+#pragma omp for schedule(static)
+  for (index_t i = 0; i < nn_; ++i) {
+    const size_t I = static_cast<size_t>(i);
+    c.vn[I] = 0;
+    c.vn0[I] = 0;
+    c.f[3 * I] = c.f[3 * I + 1] = c.f[3 * I + 2] = 0;
+  }
+}
+
+/// Element volumes and growth factors -> nodal volumes, colour by colour.
+void GrowthSolver::volumes_for_elems(const StepContext& c, const ScatterTargets& out) {
+  const ElemSchedule& S = sched_;
+  const real_t* x = x_.data();
+  for (index_t col = 0; col < S.num_colours(); ++col) {
+#pragma omp for schedule(static)
+    for (index_t ib = S.colour_begin[static_cast<size_t>(col)]; ib < S.colour_begin[static_cast<size_t>(col) + 1];
+         ++ib) {
+      const index_t b = S.colour_blocks[static_cast<size_t>(ib)];
+      const index_t end = S.block_begin[static_cast<size_t>(b) + 1];
+      for (index_t e = S.block_begin[static_cast<size_t>(b)]; e < end;) {
+        const index_t nb = batch_len(e, end);
+        c.kernels.volumes(c.elems, x, e, nb, c.physics, out.vn, out.vn0);
+        e += nb;
+      }
+    }
+  }
+}
+
+/// Thread buffers: vn, vn0 = sums of the threads' buffers, in thread order.
+void GrowthSolver::reduce_thread_volumes_for_nodes(const StepContext& c) {
+  const size_t N = static_cast<size_t>(nn_);
+#pragma omp for schedule(static)
+  for (index_t i = 0; i < nn_; ++i) {
+    real_t a = 0, b = 0;
+    for (int t = 0; t < c.nthreads; ++t) {
+      a += tbuf_[static_cast<size_t>(t) * 5 * N + static_cast<size_t>(i)];
+      b += tbuf_[static_cast<size_t>(t) * 5 * N + N + static_cast<size_t>(i)];
+    }
+    c.vn[static_cast<size_t>(i)] = a;
+    c.vn0[static_cast<size_t>(i)] = b;
+  }
+}
+
+/// J_i = Vn/Vn0 (the element forces read it at all 4 nodes); per-thread minimum.
+void GrowthSolver::nodal_j_for_nodes(const StepContext& c) {
+  real_t jmin = std::numeric_limits<real_t>::infinity();
+#pragma omp for schedule(static)
+  for (index_t i = 0; i < nn_; ++i) {
+    const size_t I = static_cast<size_t>(i);
+    const real_t j = c.vn[I] / c.vn0[I];
+    jn_[I] = j;
+    jmin = std::min(jmin, j);
+  }
+  thr_jmin_[static_cast<size_t>(omp_get_thread_num())] = jmin;
+}
+
+/// Contact pair forces: they read x and the complete vn0 only and write per-pair slots, so
+/// the element forces need not wait for them (nowait).
+void GrowthSolver::contact_pair_forces_for_surf_verts(const StepContext& c) {
+  contact_.compute_pair_forces_for_surf_verts(x_.data(), c.vn0, gr_.data(), p_.rho, p_.law.K, dt_, true);
+}
+
+/// Element stresses -> nodal forces, colour by colour; per-block branch counters.
+void GrowthSolver::forces_for_elems(const StepContext& c, const ScatterTargets& out) {
+  const ElemSchedule& S = sched_;
+  const real_t* x = x_.data();
+  for (index_t col = 0; col < S.num_colours(); ++col) {
+#pragma omp for schedule(static)
+    for (index_t ib = S.colour_begin[static_cast<size_t>(col)]; ib < S.colour_begin[static_cast<size_t>(col) + 1];
+         ++ib) {
+      const index_t b = S.colour_blocks[static_cast<size_t>(ib)];
+      const index_t end = S.block_begin[static_cast<size_t>(b) + 1];
+      index_t* inv = &blk_inv_[static_cast<size_t>(b)];
+      index_t* deg = &blk_deg_[static_cast<size_t>(b)];
+      for (index_t e = S.block_begin[static_cast<size_t>(b)]; e < end;) {
+        const index_t nb = batch_len(e, end);
+        c.kernels.forces(c.elems, x, jn_.data(), e, nb, c.physics, out.f, inv, deg);
+        e += nb;
+      }
+    }
+  }
+}
+
+/// Thread buffers: f = sum of the threads' force buffers, in thread order.
+void GrowthSolver::reduce_thread_forces_for_nodes(const StepContext& c) {
+  const size_t N = static_cast<size_t>(nn_);
+#pragma omp for schedule(static)
+  for (index_t i = 0; i < nn_; ++i)
+    for (int d = 0; d < 3; ++d) {
+      real_t a = 0;
+      for (int t = 0; t < c.nthreads; ++t)
+        a += tbuf_[static_cast<size_t>(t) * 5 * N + 2 * N + 3 * static_cast<size_t>(i) + d];
+      c.f[3 * static_cast<size_t>(i) + d] = a;
+    }
+}
+
+/// Contact sums into f (every element force is in: the element loop ended with a barrier).
+void GrowthSolver::contact_forces_for_surf_verts(const StepContext& c) {
+  contact_.add_forces_for_surf_verts(x_.data(), p_.law.K, c.f);
+}
+
+/// Semi-implicit Euler v += (f - gamma Vn0 v) dt / (rho Vn0), x += v dt; NaN/Inf count and
+/// max speed per thread; zero the other buffer for the next step (nowait). Without update
+/// only the per-thread partials are reset.
+void GrowthSolver::update_for_nodes(const StepContext& c) {
+  real_t vmax2 = 0;
+  index_t bad = 0;
+  if (c.update) {
+    const real_t dt = dt_, rho = p_.rho, gamma = p_.gamma;
+#pragma omp for schedule(static) nowait
+    for (index_t i = 0; i < nn_; ++i) {
+      const size_t I = static_cast<size_t>(i);
+      const real_t vol0 = c.vn0[I];
+      const real_t inv_m = dt / (rho * vol0);
+      real_t sp2 = 0;
+      bool ok = true;
+      for (int d = 0; d < 3; ++d) {
+        real_t& vv = v_[3 * I + static_cast<size_t>(d)];
+        vv += (c.f[3 * I + static_cast<size_t>(d)] - gamma * vol0 * vv) * inv_m;
+        real_t& xx = x_[3 * I + static_cast<size_t>(d)];
+        xx += vv * dt;
+        sp2 += vv * vv;
+        ok = ok && std::isfinite(vv) && std::isfinite(xx);
+      }
+      if (!ok) ++bad;
+      vmax2 = std::max(vmax2, sp2);
+      c.vn_next[I] = 0;
+      c.vn0_next[I] = 0;
+      c.f_next[3 * I] = c.f_next[3 * I + 1] = c.f_next[3 * I + 2] = 0;
+    }
+  }
+  const size_t tid = static_cast<size_t>(omp_get_thread_num());
+  thr_vmax_[tid] = vmax2;
+  thr_bad_[tid] = bad;
+}
+
+/// Sets this thread's moved flag when one of its surface vertices passed the rebuild
+/// threshold; the loop reads x of other threads' nodes, so it waits for the update first.
+void GrowthSolver::moved_check_for_surf_verts(StepContext& c) {
+#pragma omp barrier
+  contact_.mark_moved_for_surf_verts(x_.data(), &c.thr_moved[static_cast<size_t>(omp_get_thread_num())]);
+}
+
+/// After the region: swap buffers, add the phase times, reduce the counters into stats_,
+/// rebuild the contact lists when a surface vertex moved past the threshold.
+void GrowthSolver::finish_step(StepContext& c) {
+  cur_ = c.w;
+  next_zeroed_ = c.update;
+  for (int ph = 0; ph < kNumStepPhases; ++ph)
+    times_.seconds[static_cast<size_t>(ph)] += c.times.seconds[static_cast<size_t>(ph)];
 
   StepStats st;
   for (index_t b = 0; b < sched_.num_blocks(); ++b) {
@@ -419,17 +493,17 @@ void GrowthSolver::run_step_region(bool update) {
   }
   st.min_nodal_J = std::numeric_limits<real_t>::infinity();
   int moved = 0;
-  for (int t = 0; t < nthreads; ++t) {
+  for (int t = 0; t < c.nthreads; ++t) {
     st.min_nodal_J = std::min(st.min_nodal_J, thr_jmin_[static_cast<size_t>(t)]);
     st.max_speed = std::max(st.max_speed, thr_vmax_[static_cast<size_t>(t)]);
     st.nonfinite += thr_bad_[static_cast<size_t>(t)];
-    moved |= thr_moved[static_cast<size_t>(t)];
+    moved |= c.thr_moved[static_cast<size_t>(t)];
   }
   st.max_speed = std::sqrt(st.max_speed);
-  if (update && moved) {
+  if (c.update && moved) {
     const double t0 = omp_get_wtime();
     contact_.rebuild_for_surf_verts(x_.data());
-    times_.rebuild += omp_get_wtime() - t0;
+    times_[StepPhase::Rebuild] += omp_get_wtime() - t0;
     st.contact_rebuilt = true;
   }
   stats_ = st;
@@ -474,33 +548,37 @@ std::vector<real_t> GrowthSolver::cortex_indicator_per_tet() const {
 
 real_t GrowthSolver::elastic_energy() {
   compute_forces();  // g, gm, vn0, jn at the current x and t
-  const NeoHookean dev{0.0, p_.law.eps};
+  MaterialParams deviatoric = p_.law;
+  deviatoric.K = 0;  // the volumetric part is summed at the nodes below
+  const ShearModulus mu{p_.mu_gray, p_.mu_white};
+  const GrowthKinematics growth = GrowthKinematics::at(p_.growth, p_.growth_mode, t_);
   const size_t T = static_cast<size_t>(nt_);
-  const bool iso = p_.growth_mode == GrowthMode::Isotropic;
   std::vector<real_t> blk(static_cast<size_t>(sched_.num_blocks()), 0.0);
+  with_material_law(deviatoric, [&](const auto dev) {
 #pragma omp parallel for schedule(static) num_threads(threads_for_run())
-  for (index_t b = 0; b < sched_.num_blocks(); ++b) {
-    real_t sum = 0;
-    for (index_t k = sched_.block_begin[static_cast<size_t>(b)]; k < sched_.block_begin[static_cast<size_t>(b) + 1];
-         ++k) {
-      const size_t e = static_cast<size_t>(k);
-      Vec3 X[4];
-      for (int a = 0; a < 4; ++a) {
-        const size_t n = static_cast<size_t>(tets_[4 * e + static_cast<size_t>(a)]);
-        X[a] = Vec3(x_[3 * n], x_[3 * n + 1], x_[3 * n + 2]);
+    for (index_t b = 0; b < sched_.num_blocks(); ++b) {
+      real_t sum = 0;
+      for (index_t k = sched_.block_begin[static_cast<size_t>(b)]; k < sched_.block_begin[static_cast<size_t>(b) + 1];
+           ++k) {
+        const size_t e = static_cast<size_t>(k);
+        Vec3 X[4];
+        for (int a = 0; a < 4; ++a) {
+          const size_t n = static_cast<size_t>(tets_[4 * e + static_cast<size_t>(a)]);
+          X[a] = Vec3(x_[3 * n], x_[3 * n + 1], x_[3 * n + 2]);
+        }
+        Mat3 A, Ai;
+        for (int j = 0; j < 3; ++j) A.col(j) = X[j + 1] - X[0];
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c) Ai(r, c) = a0inv_[static_cast<size_t>(3 * r + c) * T + e];
+        const Vec3 n(nrm_[e], nrm_[T + e], nrm_[2 * T + e]);
+        const real_t g = g_[e];
+        const Mat3 Ginv = growth.inverse(n, g);
+        sum +=
+            GrowthKinematics::volume_ratio(g, growth.normal_factor(g)) * v0_[e] * dev.energy(A * Ai * Ginv, mu(gm_[e]));
       }
-      Mat3 A, Ai;
-      for (int j = 0; j < 3; ++j) A.col(j) = X[j + 1] - X[0];
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) Ai(r, c) = a0inv_[static_cast<size_t>(3 * r + c) * T + e];
-      const Vec3 n(nrm_[e], nrm_[T + e], nrm_[2 * T + e]);
-      const real_t g = g_[e], gn = iso ? g : 1.0;
-      const Mat3 Ginv = (1.0 / g) * Mat3::Identity() + (1.0 / gn - 1.0 / g) * n * n.transpose();
-      const real_t mu = p_.mu_white + (p_.mu_gray - p_.mu_white) * gm_[e];
-      sum += g * g * gn * v0_[e] * dev.energy(A * Ai * Ginv, mu);
+      blk[static_cast<size_t>(b)] = sum;
     }
-    blk[static_cast<size_t>(b)] = sum;
-  }
+  });
   real_t E = 0;
   for (real_t s : blk) E += s;
   for (index_t i = 0; i < nn_; ++i) {

@@ -16,31 +16,38 @@
 //             which saves a barrier); jn_ = vn_/vn0_; gr_ (core mask)
 // Sign conventions: f is the force ON the node (f = -dE/dx); tets positive (det A0 > 0).
 //
-// Per step (one OpenMP parallel region; barriers only between dependent phases):
-//   1. per colour: elements v_e, g_e, gm_e, scatter v_e/4, V0g_e/4 -> vn, vn0; 2. nodes:
-//   J_i = vn/vn0; 3. contact pair forces (needs vn0 for masses; no barrier after it);
-//   4. per colour: elements F = A A0^-1 G^-1, Ja = mean J of the 4 nodes, P (both branches),
-//   forces [f1 f2 f3] = -V0g P Ar^-T, f0 = -(f1+f2+f3), scatter; 5. contact sums into f;
-//   6. nodes: semi-implicit Euler v += (f - gamma Vn0 v)/(rho Vn0) dt, x += v dt, blow-up
-//   checks, zero the other buffer.
+// Per step (one OpenMP parallel region; each phase a member function running orphaned `omp for`
+// loops inside it, barriers only between dependent phases; run_step_region lists them):
+//   StepPhase::Volumes  per colour: elements v_e, g_e, gm_e, scatter v_e/4, V0g_e/4 -> vn, vn0
+//   StepPhase::NodalJ   nodes: J_i = vn/vn0
+//   StepPhase::Contact  contact pair forces (needs vn0 for masses; no barrier after it)
+//   StepPhase::Forces   per colour: elements F = A A0^-1 G^-1, Ja = mean J of the 4 nodes,
+//                       P (both branches), forces [f1 f2 f3] = -V0g P Ar^-T, f0 = -(f1+f2+f3)
+//   StepPhase::Contact  contact sums into f
+//   StepPhase::Update   nodes: semi-implicit Euler v += (f - gamma Vn0 v)/(rho Vn0) dt,
+//                       x += v dt, blow-up checks, zero the other buffer
+//   StepPhase::Rebuild  (between steps, when flagged) contact list rebuild
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
 #include "kernels/contact.hpp"
 #include "kernels/growth_law.hpp"
-#include "kernels/neo_hookean.hpp"
+#include "kernels/laws.hpp"
 #include "kernels/schedule.hpp"
 #include "kernels/types.hpp"
 
 namespace cf {
 
-/// Normal growth: Tangential (model.md: G = g I + (1-g) n n^T, det G = g^2) or Isotropic
-/// (G = g I, det G = g^3; a test/verification mode).
-enum class GrowthMode { Tangential, Isotropic };
+/// Instruction set of the element kernels (all give the same bits).
+enum class KernelIsa { Baseline, Avx2, Avx512 };
+/// "baseline", "avx2", "avx512".
+const char* kernel_isa_name(KernelIsa isa);
 
 struct SolverParams {
-  NeoHookean law{};         ///< K = 5, eps = 0.1
+  MaterialParams law{};  ///< neo-Hookean, K = 5, eps = 0.1
+  /// Shear moduli of every law: mu(gm) = mu_white + (mu_gray - mu_white) gm (ShearModulus).
   real_t mu_gray = 1.0;     ///< shear modulus of the cortex (gm = 1)
   real_t mu_white = 1.167;  ///< shear modulus of the white matter (gm = 0)
   real_t rho = 0.01;        ///< density
@@ -88,10 +95,22 @@ struct StepStats {
   bool contact_rebuilt = false;
 };
 
+/// The phases of a step (see the header comment); they index PhaseTimes.
+enum class StepPhase { Volumes, NodalJ, Forces, Contact, Update, Rebuild };
+inline constexpr int kNumStepPhases = 6;
+/// "volumes", "nodal_j", "forces", "contact", "update", "rebuild".
+const char* step_phase_name(StepPhase p);
+
 /// Accumulated wall time per phase (seconds, measured by the master thread at barriers).
 struct PhaseTimes {
-  double volumes = 0, nodal_j = 0, forces = 0, contact = 0, update = 0, rebuild = 0;
-  double total() const { return volumes + nodal_j + forces + contact + update + rebuild; }
+  std::array<double, kNumStepPhases> seconds{};
+  double& operator[](StepPhase p) { return seconds[static_cast<std::size_t>(p)]; }
+  double operator[](StepPhase p) const { return seconds[static_cast<std::size_t>(p)]; }
+  double total() const {
+    double t = 0;
+    for (double s : seconds) t += s;
+    return t;
+  }
 };
 
 /// Worst element for the explicit stable step: CFL with the smallest altitude.
@@ -142,8 +161,9 @@ class GrowthSolver {
   const PhaseTimes& phase_times() const { return times_; }
   void reset_phase_times() { times_ = {}; }
   const SolverParams& params() const { return p_; }
-  /// Instruction set of the element kernels in use: "avx512", "avx2" or "baseline".
-  const char* kernel_isa() const { return isa_ == 2 ? "avx512" : isa_ == 1 ? "avx2" : "baseline"; }
+  /// Instruction set of the element kernels in use, and its name ("avx512", "avx2", "baseline").
+  KernelIsa isa() const { return isa_; }
+  const char* kernel_isa() const { return kernel_isa_name(isa_); }
   const ElemSchedule& schedule() const { return sched_; }
   const ContactState& contact() const { return contact_; }
   /// Tets in schedule order (#T x 4), for checking the colouring.
@@ -154,7 +174,7 @@ class GrowthSolver {
   void set_state(const std::vector<real_t>& x, const std::vector<real_t>& v, real_t t, std::int64_t steps);
 
   // ---- diagnostics (deterministic sums in fixed order) ----
-  /// Elastic energy consistent with the forces: sum_e V0g W_dev(F_e) (extrapolated below eps)
+  /// Elastic energy consistent with the forces: sum_e V0g W_dev(F_e) of the law (extrapolated below eps)
   /// + sum_i K/2 Vn0_i (J_i - 1)^2, at the current x and t.
   real_t elastic_energy();
   /// Sum_i 1/2 rho Vn0_i |v_i|^2 (Vn0 of the last evaluation).
@@ -164,11 +184,28 @@ class GrowthSolver {
   size64_t state_bytes() const;
 
  private:
+  struct StepContext;     // what every phase of one evaluation reads (solver.cpp)
+  struct ScatterTargets;  // nodal arrays one thread's element kernels add into
   void run_step_region(bool update);
+  StepContext make_step_context(bool update);
+  // the phases, called by every thread of the step's parallel region
+  ScatterTargets scatter_targets_for_thread(const StepContext& c);
+  void zero_buffers_for_nodes(const StepContext& c);
+  void volumes_for_elems(const StepContext& c, const ScatterTargets& out);
+  void reduce_thread_volumes_for_nodes(const StepContext& c);
+  void nodal_j_for_nodes(const StepContext& c);
+  void contact_pair_forces_for_surf_verts(const StepContext& c);
+  void forces_for_elems(const StepContext& c, const ScatterTargets& out);
+  void reduce_thread_forces_for_nodes(const StepContext& c);
+  void contact_forces_for_surf_verts(const StepContext& c);
+  void update_for_nodes(const StepContext& c);
+  void moved_check_for_surf_verts(StepContext& c);
+  // after the region
+  void finish_step(StepContext& c);
   int threads_for_run() const;
 
   SolverParams p_;
-  int isa_ = 0;  // 0 baseline, 1 avx2, 2 avx512
+  KernelIsa isa_ = KernelIsa::Baseline;
   index_t nn_ = 0, nt_ = 0;
   real_t dt_ = 0, t_ = 0;
   std::int64_t steps_ = 0;

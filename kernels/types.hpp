@@ -18,6 +18,11 @@ using size64_t = std::int64_t;
 
 inline constexpr index_t kInvalidIndex = -1;
 
+/// For the scalar functions of the physics policies (material laws, growth kinematics) that the
+/// `omp simd` element loops call: they must be inlined before GCC's vectoriser runs, which its
+/// early inliner does not guarantee for a call it rates as cold.
+#define CF_SIMD_INLINE [[gnu::always_inline]] inline
+
 /// A typed index (geometry-central habit): NodeId, SurfVertId, SurfFaceId and TetId are
 /// distinct types, so a surface-vertex index cannot be used where a volume-node index is
 /// expected. `.v` is the raw 0-based value for array access in kernels.
