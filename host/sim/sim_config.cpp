@@ -29,7 +29,13 @@ struct Entry {
   std::function<std::string(const SimConfig&)> get_str;
   std::function<bool(SimConfig&, const std::string&)> set_str;
   const char* allowed = "";  // strings: the accepted values, for messages
+  // when set: the key is written into the resolved config only if this returns true
+  bool (*recorded)(const SimConfig&) = nullptr;
 };
+
+// The law keys are recorded only for a law other than the default neo-Hookean one: the
+// resolved config of a neo-Hookean run lists the keys it always had.
+bool non_default_law(const SimConfig& c) { return c.solver.law.kind != MaterialLaw::NeoHookean; }
 
 const std::vector<Entry>& table() {
   static const std::vector<Entry> t = [] {
@@ -49,6 +55,12 @@ const std::vector<Entry>& table() {
     R("mechanics", "a", [](SimConfig& c) { return &c.solver.a; });
     R("mechanics", "dt_factor", [](SimConfig& c) { return &c.solver.dt_factor; });
     R("mechanics", "dt", [](SimConfig& c) { return &c.solver.dt; });
+    v.push_back({"mechanics", "law", Kind::String, nullptr,
+                 [](const SimConfig& c) { return std::string(material_law_name(c.solver.law.kind)); },
+                 [](SimConfig& c, const std::string& s) { return parse_material_law(s, &c.solver.law.kind); },
+                 "neo-hookean, mooney-rivlin", non_default_law});
+    R("mechanics", "mr_beta", [](SimConfig& c) { return &c.solver.law.mr_beta; });
+    v.back().recorded = non_default_law;
     B("growth", "enabled", [](SimConfig& c) { return &c.solver.growth.enabled; });
     R("growth", "alpha0", [](SimConfig& c) { return &c.solver.growth.alpha0; });
     R("growth", "alpha1", [](SimConfig& c) { return &c.solver.growth.alpha1; });
@@ -121,6 +133,7 @@ void validate(const SimConfig& c, const std::string& source) {
   if (!(c.solver.rho > 0)) bad("mechanics.rho must be > 0");
   if (!(c.solver.law.K > 0)) bad("mechanics.K must be > 0");
   if (!(c.solver.law.eps > 0 && c.solver.law.eps < 1)) bad("mechanics.eps must be in (0, 1)");
+  if (!(c.solver.law.mr_beta >= 0 && c.solver.law.mr_beta <= 1)) bad("mechanics.mr_beta must be in [0, 1]");
   if (c.solver.a < 0) bad("mechanics.a must be >= 0 (0: estimate from the mesh)");
   if (!(c.solver.dt_factor > 0)) bad("mechanics.dt_factor must be > 0");
   if (c.solver.dt < 0) bad("mechanics.dt must be >= 0 (0: use the formula)");
@@ -274,6 +287,7 @@ std::string sim_config_to_toml(const SimConfig& c0) {
   SimConfig c = c0;
   std::string out, cur;
   for (const auto& e : table()) {
+    if (e.recorded && !e.recorded(c)) continue;
     if (e.section != cur) {
       out += (out.empty() ? "" : "\n") + fmt::format("[{}]\n", e.section);
       cur = e.section;
@@ -300,6 +314,7 @@ std::string sim_config_to_json(const SimConfig& c0) {
   SimConfig c = c0;
   nlohmann::ordered_json j;
   for (const auto& e : table()) {
+    if (e.recorded && !e.recorded(c)) continue;
     switch (e.kind) {
       case Kind::Real:
         j[e.section][e.key] = *static_cast<real_t*>(e.field(c));

@@ -6,7 +6,9 @@
 // Sections and keys (defaults in brackets; units normalised):
 //   [mechanics] mu_gray [1], mu_white [1.167], K [5], eps [0.1], rho [0.01], gamma [0.5],
 //               a [0 = estimate: (mean + min surface edge)/2; the seed code's 0.01 is not mesh-aware],
-//               dt_factor [0.05] (dt = c a sqrt(rho/K)), dt [0 = formula]
+//               dt_factor [0.05] (dt = c a sqrt(rho/K)), dt [0 = formula],
+//               law ["neo-hookean" | "mooney-rivlin"], mr_beta [0] (Mooney-Rivlin C2/(C1+C2),
+//               in [0, 1]; both recorded in the resolved config only for a non-neo-Hookean law)
 //   [growth]    enabled [true], alpha0 [0], alpha1 [1.829], H0 [0.042], H1 [0.01],
 //               sharpness [10], mode ["tangential" | "isotropic"]
 //   [core]      enabled [true], cx [0.1], sx [0.714], cz [-0.05], r_in [0.5], r_out [0.6]
