@@ -217,13 +217,6 @@ void ContactState::rebuild_for_surf_verts(const real_t* x) {
   ++rebuilds_;
 }
 
-size64_t ContactState::num_active_pairs() const {
-  size64_t n = 0;
-  for (size_t k = 0; k < pair_face_.size(); ++k)
-    n += (pair_f_[3 * k] != 0 || pair_f_[3 * k + 1] != 0 || pair_f_[3 * k + 2] != 0) ? 1 : 0;
-  return n;
-}
-
 std::vector<index_t> ContactState::pairs_of(index_t s) const {
   return std::vector<index_t>(pair_face_.begin() + pair_begin_[static_cast<size_t>(s)],
                               pair_face_.begin() + pair_begin_[static_cast<size_t>(s) + 1]);

@@ -65,17 +65,11 @@ class ContactState {
 
   bool enabled() const { return params_.enabled && num_surf_verts() > 0; }
   index_t num_surf_verts() const { return static_cast<index_t>(surf_to_node_.size()); }
-  index_t num_faces() const { return static_cast<index_t>(faces_.size() / 3); }
-  real_t hs() const { return hs_; }
-  real_t hc() const { return hc_; }
-  const ContactParams& params() const { return params_; }
 
   /// Rebuilds the proximity lists at positions x (opens its own parallel region).
   void rebuild_for_surf_verts(const real_t* x);
   index_t num_rebuilds() const { return rebuilds_; }
   size64_t num_pairs() const { return static_cast<size64_t>(pair_face_.size()); }
-  /// Number of pairs closer than hc at the last force evaluation.
-  size64_t num_active_pairs() const;
   /// Pairs excluded as rest-state neighbours.
   size64_t num_excluded_rest_pairs() const { return static_cast<size64_t>(excl_face_.size()); }
 
@@ -91,8 +85,6 @@ class ContactState {
   /// 0.5 (hs - hc) since the last rebuild (the step driver ORs the flags of all threads).
   void mark_moved_for_surf_verts(const real_t* x, int* thread_flag) const;
 
-  const std::vector<index_t>& surf_to_node() const { return surf_to_node_; }
-  const std::vector<index_t>& faces() const { return faces_; }
   /// Proximity list of surface vertex s (face ids, ascending).
   std::vector<index_t> pairs_of(index_t s) const;
 

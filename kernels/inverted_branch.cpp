@@ -22,8 +22,8 @@ void inverted_forces_for_elem(const Law& law, const ShearModulus& mu, const Grow
 template void inverted_forces_for_elem<NeoHookean>(const NeoHookean&, const ShearModulus&, const GrowthKinematics&,
                                                    const Mat3&, const Mat3&, const Vec3&, real_t, real_t, real_t,
                                                    real_t, real_t*);
-template void inverted_forces_for_elem<MooneyRivlin>(const MooneyRivlin&, const ShearModulus&,
-                                                     const GrowthKinematics&, const Mat3&, const Mat3&, const Vec3&,
-                                                     real_t, real_t, real_t, real_t, real_t*);
+template void inverted_forces_for_elem<MooneyRivlin>(const MooneyRivlin&, const ShearModulus&, const GrowthKinematics&,
+                                                     const Mat3&, const Mat3&, const Vec3&, real_t, real_t, real_t,
+                                                     real_t, real_t*);
 
 }  // namespace cf

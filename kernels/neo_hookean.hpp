@@ -47,8 +47,6 @@ struct NeoHookean {
     return P;
   }
 
-  Mat3 stress_regular(const Mat3& F, real_t mu, real_t Ja) const { return law_stress_regular(*this, F, mu, Ja); }
-  Mat3 stress_inverted(const Mat3& F, real_t mu, real_t Ja) const { return law_stress_inverted(*this, F, mu, Ja); }
   Mat3 stress(const Mat3& F, real_t mu, real_t Ja, bool* used_inverted_branch = nullptr) const {
     return law_stress(*this, F, mu, Ja, used_inverted_branch);
   }

@@ -31,12 +31,6 @@ const char* kernel_isa_name(KernelIsa isa) {
   return "baseline";
 }
 
-const char* step_phase_name(StepPhase p) {
-  static constexpr const char* kNames[kNumStepPhases] = {"volumes", "nodal_j", "forces",
-                                                         "contact", "update",  "rebuild"};
-  return kNames[static_cast<int>(p)];
-}
-
 real_t SolverParams::time_step() const { return dt > 0 ? dt : dt_factor * a * std::sqrt(rho / law.K); }
 
 GrowthSolver::GrowthSolver(const SolverMesh& m, const SolverParams& params) : p_(params) {

@@ -98,8 +98,6 @@ struct StepStats {
 /// The phases of a step (see the header comment); they index PhaseTimes.
 enum class StepPhase { Volumes, NodalJ, Forces, Contact, Update, Rebuild };
 inline constexpr int kNumStepPhases = 6;
-/// "volumes", "nodal_j", "forces", "contact", "update", "rebuild".
-const char* step_phase_name(StepPhase p);
 
 /// Accumulated wall time per phase (seconds, measured by the master thread at barriers).
 struct PhaseTimes {
