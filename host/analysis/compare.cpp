@@ -31,20 +31,6 @@ class Stopwatch {
 };
 }  // namespace
 
-std::string to_string(TextureKind t) {
-  switch (t) {
-    case TextureKind::A1:
-      return "A1";
-    case TextureKind::A1Curvature:
-      return "A1curv";
-    case TextureKind::A2:
-      return "A2";
-  }
-  return "?";
-}
-
-std::string to_string(MassKind m) { return m == MassKind::Consistent ? "consistent" : "lumped"; }
-
 SurfaceAnalysis analyze_surface(const SurfaceMesh& s, const CompareOptions& opt, real_t smooth_time) {
   SurfaceAnalysis r;
   Stopwatch sw;

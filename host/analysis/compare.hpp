@@ -22,22 +22,14 @@
 #include "host/analysis/resample.hpp"
 #include "host/analysis/selection.hpp"
 #include "host/analysis/spherical_map.hpp"
+#include "host/analysis/textures.hpp"
 #include "host/mesh/surface_mesh.hpp"
 
 namespace cf::analysis {
 
-enum class TextureKind {
-  A1,           ///< normal-edge angle, radians
-  A1Curvature,  ///< 2 sin(A1) / hbar, 1/length
-  A2,           ///< cotangent mean curvature with mixed area, 1/length
-};
-enum class MassKind { Consistent, Lumped };
-
-std::string to_string(TextureKind t);
-std::string to_string(MassKind m);
-
+// TextureKind: host/analysis/textures.hpp; MassKind: host/analysis/operators.hpp.
 struct CompareOptions {
-  TextureKind texture = TextureKind::A2;
+  TextureKind texture = kCompareDefaultTexture;
   /// Total heat-smoothing time T in length^2 of the inputs; < 0: default_smoothing_time(area
   /// of surface A), used for both surfaces; 0: no smoothing.
   real_t smooth_time = -1;

@@ -14,12 +14,52 @@
 // (LaPy clamps at 1e-4 x mean area), so collapsed elements from simulations do not produce
 // Inf/NaN. Assembly: one thread-parallel pass writes 9 triplets per triangle at fixed slots,
 // then setFromTriplets sums them in slot order: bitwise deterministic for any thread count.
+//
+// The mass-matrix choice (MassKind and kMassKinds below) is the one list every reader of a mass
+// name uses: `compare --mass`, `analyze --mass`, the study's [analysis] mass.
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <array>
+#include <string>
+#include <string_view>
 
+#include "host/core/error.hpp"
 #include "host/mesh/surface_mesh.hpp"
 
 namespace cf::analysis {
+
+/// The mass matrix of the heat smoothing and of the eigenproblem K u = lambda M u.
+enum class MassKind { Consistent, Lumped };
+
+struct MassKindInfo {
+  MassKind kind;
+  std::string_view name;
+  std::string_view description;
+};
+/// Every mass choice; the first is the default of every reader.
+inline constexpr std::array<MassKindInfo, 2> kMassKinds{{
+    {MassKind::Consistent, "consistent", "the P1 consistent mass matrix M (A/6 diagonal, A/12 off it)"},
+    {MassKind::Lumped, "lumped", "the lumped (diagonal) mass ML (A/3 to each corner)"},
+}};
+inline constexpr MassKind kDefaultMass = kMassKinds[0].kind;
+
+inline std::string to_string(MassKind m) {
+  for (const MassKindInfo& i : kMassKinds)
+    if (i.kind == m) return std::string(i.name);
+  return "?";
+}
+/// "consistent, lumped"
+inline std::string mass_names() {
+  std::string s;
+  for (const MassKindInfo& i : kMassKinds) s += (s.empty() ? "" : ", ") + std::string(i.name);
+  return s;
+}
+/// The mass named `name`; UsageError "<where>: 'X' is not one of: consistent, lumped" otherwise.
+inline MassKind parse_mass(std::string_view name, const std::string& where) {
+  for (const MassKindInfo& i : kMassKinds)
+    if (i.name == name) return i.kind;
+  throw UsageError(where + ": '" + std::string(name) + "' is not one of: " + mass_names());
+}
 
 using SparseMatrix = Eigen::SparseMatrix<double>;  ///< column-major, int indices
 

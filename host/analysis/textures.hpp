@@ -14,13 +14,72 @@
 //      H_i = sign(h_i . n_i) |h_i| / (2 A_i^mix),  h_i = (K V)_i   [1/length]
 //    H = +1/r on a sphere of radius r (positive on convex parts). Dividing by the barycentric
 //    area instead would be 14.6 % off on spheres at every resolution.
+//
+// The texture choices (TextureKind and kTextures below) are the one list every reader of a
+// texture name uses: `compare --texture`, `analyze --texture`, the study's [analysis] textures
+// (docs/configuration.md lists the same names; tests/study/test_choices.cpp checks it).
 #include <Eigen/Core>
+#include <array>
+#include <string>
+#include <string_view>
 
 #include "host/analysis/operators.hpp"
 #include "host/analysis/topology.hpp"
+#include "host/core/error.hpp"
 #include "host/mesh/surface_mesh.hpp"
 
 namespace cf::analysis {
+
+enum class TextureKind {
+  A1,           ///< normal-edge angle, radians
+  A1Curvature,  ///< 2 sin(A1) / hbar, 1/length
+  A2,           ///< cotangent mean curvature with mixed area, 1/length
+};
+
+struct TextureInfo {
+  TextureKind kind;
+  std::string_view name;  ///< as written on the command line, in configs and in file paths
+  std::string_view unit;
+  std::string_view description;
+};
+/// Every texture, in the order messages and help list them.
+inline constexpr std::array<TextureInfo, 3> kTextures{{
+    {TextureKind::A1, "A1", "radians", "normal-edge angle (the seed paper's)"},
+    {TextureKind::A2, "A2", "1/length", "cotangent mean curvature with Meyer's mixed area"},
+    {TextureKind::A1Curvature, "A1curv", "1/length", "2 sin(A1) / mean edge length"},
+}};
+// Defaults per reader (they differ; each is documented with its option): `compare` A2,
+// `analyze` A1, a study's [analysis] textures A1 and A2.
+inline constexpr TextureKind kCompareDefaultTexture = TextureKind::A2;
+inline constexpr TextureKind kAnalyzeDefaultTexture = TextureKind::A1;
+inline constexpr std::array<TextureKind, 2> kStudyDefaultTextures{TextureKind::A1, TextureKind::A2};
+
+inline std::string to_string(TextureKind t) {
+  for (const TextureInfo& i : kTextures)
+    if (i.kind == t) return std::string(i.name);
+  return "?";
+}
+/// "A1, A2, A1curv"
+inline std::string texture_names() {
+  std::string s;
+  for (const TextureInfo& i : kTextures) s += (s.empty() ? "" : ", ") + std::string(i.name);
+  return s;
+}
+/// "A1 (normal-edge angle (...), radians), A2 (...)": option help.
+inline std::string texture_help() {
+  std::string s;
+  for (const TextureInfo& i : kTextures)
+    s += (s.empty() ? "" : ", ") + std::string(i.name) + " (" + std::string(i.description) + ", " +
+         std::string(i.unit) + ")";
+  return s;
+}
+/// The texture named `name`; UsageError "<where>: texture 'X' is not one of A1, A2, A1curv"
+/// otherwise (`where`: "--texture", or the config's "file:line: analysis.textures").
+inline TextureKind parse_texture(std::string_view name, const std::string& where) {
+  for (const TextureInfo& i : kTextures)
+    if (i.name == name) return i.kind;
+  throw UsageError(where + ": texture '" + std::string(name) + "' is not one of " + texture_names());
+}
 
 /// Area-weighted unit vertex normals (#V x 3); a vertex whose weighted sum vanishes gets (0,0,0).
 MatX3r vertex_normals_area_weighted(const SurfaceMesh& s);

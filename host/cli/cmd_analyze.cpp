@@ -22,7 +22,8 @@ namespace cf::cli {
 namespace {
 
 struct AnalyzeArgs {
-  std::string file, texture = "A1", mass = "consistent";
+  std::string file, texture = cf::analysis::to_string(cf::analysis::kAnalyzeDefaultTexture),
+                    mass = cf::analysis::to_string(cf::analysis::kDefaultMass);
   std::vector<long long> steps;
   double smooth_time = -1;
   int eigenpairs = 10;
@@ -32,16 +33,8 @@ struct AnalyzeArgs {
 void run(const AnalyzeArgs& a) {
   using namespace cf::analysis;
   CompareOptions opt;
-  if (a.texture == "A1")
-    opt.texture = TextureKind::A1;
-  else if (a.texture == "A2")
-    opt.texture = TextureKind::A2;
-  else if (a.texture == "A1curv")
-    opt.texture = TextureKind::A1Curvature;
-  else
-    throw UsageError("--texture '" + a.texture + "': use A1, A2 or A1curv");
-  if (a.mass != "consistent" && a.mass != "lumped") throw UsageError("--mass: use consistent or lumped");
-  opt.mass = a.mass == "lumped" ? MassKind::Lumped : MassKind::Consistent;
+  opt.texture = parse_texture(a.texture, "--texture");
+  opt.mass = parse_mass(a.mass, "--mass");
   if (a.eigenpairs < 8) throw UsageError("--eigenpairs must be >= 8 (lambda0 + six + one)");
   opt.eigen.num_pairs = a.eigenpairs;
 
@@ -105,10 +98,11 @@ void register_analyze(CLI::App& app) {
   auto* sub = app.add_subcommand("analyze", "add the spectral analysis of every snapshot to a simulation result");
   sub->add_option("file", a->file, "result of `cortexfold simulate` (edited atomically)")->required();
   sub->add_option("--steps", a->steps, "only these snapshot steps")->delimiter(',');
-  sub->add_option("--texture", a->texture, "texture to smooth: A1 (the paper's), A2, A1curv");
+  sub->add_option("--texture", a->texture, "texture to smooth: " + cf::analysis::texture_help())->capture_default_str();
   sub->add_option("--smooth-time", a->smooth_time, "heat smoothing time T, length^2 (default 5e-4 area/4pi)");
   sub->add_option("--eigenpairs", a->eigenpairs, "Laplace-Beltrami eigenpairs (default 10)");
-  sub->add_option("--mass", a->mass, "consistent (default) or lumped");
+  sub->add_option("--mass", a->mass, "mass matrix of smoothing and eigenproblem: " + cf::analysis::mass_names())
+      ->capture_default_str();
   sub->add_flag("--no-map-back", a->no_map_back,
                 "analyse the perturbed surfaces as simulated (default: map back by M_ab^-1)");
   sub->callback([a] { run(*a); });

@@ -30,11 +30,11 @@ using namespace cf::analysis;
 
 struct CompareCli {
   std::string a, b;
-  std::string texture = "A2";
+  std::string texture = to_string(kCompareDefaultTexture);
   double smooth_time = -1;
   int smooth_steps = 10;
   int eigenpairs = 10;
-  std::string mass = "consistent";
+  std::string mass = to_string(kDefaultMass);
   double max_flipped = 0;
   std::string out, vtu, gifti;
 };
@@ -113,13 +113,8 @@ void print_surface(const char* tag, const SurfaceMesh& s, const SurfaceAnalysis&
 
 void run_compare(const CompareCli& c) {
   CompareOptions opt;
-  if (c.texture == "A1")
-    opt.texture = TextureKind::A1;
-  else if (c.texture == "A1curv")
-    opt.texture = TextureKind::A1Curvature;
-  else
-    opt.texture = TextureKind::A2;
-  opt.mass = c.mass == "lumped" ? MassKind::Lumped : MassKind::Consistent;
+  opt.texture = parse_texture(c.texture, "--texture");
+  opt.mass = parse_mass(c.mass, "--mass");
   opt.smooth_time = c.smooth_time;
   opt.smooth_steps = c.smooth_steps;
   opt.eigen.num_pairs = c.eigenpairs;
@@ -217,11 +212,7 @@ void register_compare(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingFile);
   sub->add_option("B", opts->b, "second surface")->required()->check(CLI::ExistingFile);
-  sub->add_option("--texture", opts->texture,
-                  "curvature texture: A1 (normal-edge angle, radians), A1curv (2 sin(A1)/h), A2 (cotangent mean "
-                  "curvature)")
-      ->check(CLI::IsMember({"A1", "A1curv", "A2"}))
-      ->capture_default_str();
+  sub->add_option("--texture", opts->texture, "curvature texture: " + texture_help())->capture_default_str();
   sub->add_option("--smooth-time", opts->smooth_time,
                   "heat-smoothing total time T in length^2 of the inputs (0: none; default: 5e-4 * area(A) / 4pi)");
   sub->add_option("--smooth-steps", opts->smooth_steps, "implicit Euler steps of the smoothing")
@@ -230,8 +221,7 @@ void register_compare(CLI::App& app) {
   sub->add_option("--eigenpairs", opts->eigenpairs, "Laplace-Beltrami eigenpairs to compute (>= 7)")
       ->check(CLI::Range(7, 500))
       ->capture_default_str();
-  sub->add_option("--mass", opts->mass, "mass matrix of smoothing and eigenproblem")
-      ->check(CLI::IsMember({"consistent", "lumped"}))
+  sub->add_option("--mass", opts->mass, "mass matrix of smoothing and eigenproblem: " + mass_names())
       ->capture_default_str();
   sub->add_option("--max-flipped-fraction", opts->max_flipped,
                   "map gate: largest accepted area fraction of flipped triangles (0: bijective maps only)")

@@ -1,0 +1,190 @@
+#include "host/output/study_summary.hpp"
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "host/core/error.hpp"
+#include "host/output/schema.hpp"
+
+namespace cf::h5 {
+namespace {
+
+std::vector<std::int32_t> codes_of(const std::vector<ComparisonStatus>& s) {
+  std::vector<std::int32_t> c;
+  c.reserve(s.size());
+  for (ComparisonStatus x : s) c.push_back(static_cast<std::int32_t>(x));
+  return c;
+}
+
+// A dataset of exactly n values (DataError naming the file and object otherwise).
+template <class T>
+std::vector<T> checked(const File& f, const std::string& path, std::vector<T> v, size_t n) {
+  if (v.size() != n)
+    throw DataError("h5-schema", f.path().string() + ": " + path + " has " + std::to_string(v.size()) +
+                                     " values, expected " + std::to_string(n));
+  return v;
+}
+
+}  // namespace
+
+void write_study_summary(File& f, const StudySummaryRecord& r) {
+  const size_t na = r.grid_a.size(), nb = r.grid_b.size(), ns = r.steps.size(), cells = ns * na * nb;
+  auto require = [](bool ok, const std::string& what) {
+    if (!ok) throw std::invalid_argument("write_study_summary: " + what);
+  };
+  require(r.t.size() == ns, "t is not one per step");
+  for (const auto* g : {&r.frob, &r.frob_A, &r.norm_b, &r.gi}) require(g->size() == cells, "a grid is not ns*na*nb");
+  for (const StudySummaryTexture& t : r.textures) {
+    for (const auto* g : {&t.corr_plain, &t.corr_area, &t.corr_reverse_plain, &t.corr_reverse_area,
+                          &t.flipped_area_fraction, &t.degree})
+      require(g->size() == cells, t.name + ": a grid is not ns*na*nb");
+    require(t.status.size() == cells && t.selection.size() == 3 * cells, t.name + ": status/selection sizes");
+  }
+  require(r.triangles.size() % 3 == 0, "triangles are not nf x 3");
+
+  write_provenance(f, r.command_line, r.omp_threads);
+  write_config(f, r.config_toml, r.config_json);
+  f.set_attr("/", "study", r.study);
+  f.write("/grid/a", r.grid_a, {na});
+  f.write("/grid/b", r.grid_b, {nb});
+  f.write("/steps", r.steps, {ns});
+  f.write("/t", r.t, {ns});
+  f.set_attr("/", "dt", r.dt);
+  f.set_attr("/", "reference_member", r.reference_member);
+  const std::vector<hsize_t> dims{ns, na, nb};
+  f.write("/frob", r.frob, dims);
+  f.write("/frob_A", r.frob_A, dims);
+  f.write("/norm_b", r.norm_b, dims);
+  f.write("/gi", r.gi, dims);
+  for (const StudySummaryTexture& t : r.textures) {
+    f.write("/corr/" + t.name + "/plain", t.corr_plain, dims);
+    f.write("/corr/" + t.name + "/area", t.corr_area, dims);
+    f.write("/corr_reverse/" + t.name + "/plain", t.corr_reverse_plain, dims);
+    f.write("/corr_reverse/" + t.name + "/area", t.corr_reverse_area, dims);
+    f.write("/map/" + t.name + "/flipped_area_fraction", t.flipped_area_fraction, dims);
+    f.write("/map/" + t.name + "/degree", t.degree, dims);
+    f.write("/status/" + t.name, codes_of(t.status), dims);
+    f.set_attr("/status/" + t.name, "codes", status_codes_legend());
+    f.write("/selection/" + t.name, t.selection, {ns, na, nb, 3});
+  }
+  nlohmann::json members = nlohmann::json::object();
+  for (const auto& [name, detail] : r.members) members[name] = nlohmann::json::parse(study_member_detail_json(detail));
+  f.write_string("/members_json", members.dump());
+
+  const std::vector<hsize_t> tri_dims{static_cast<hsize_t>(r.triangles.size() / 3), 3};
+  f.create_group("/render/members");
+  f.set_attr("/render/members", "step", r.render_step);
+  for (const StudySummaryMemberSurface& m : r.render_members) {
+    const std::string g = "/render/members/" + m.name;
+    f.write(g + "/positions", m.positions, {static_cast<hsize_t>(m.positions.size() / 3), 3});
+    f.write(g + "/texture", m.texture, {static_cast<hsize_t>(m.texture.size())});
+    f.write(g + "/triangles", r.triangles, tri_dims);
+    f.set_attr(g, "a", m.a);
+    f.set_attr(g, "b", m.b);
+    f.set_attr("/render/members", "texture", r.render_texture);
+  }
+  for (auto [eig, g] : {std::pair{&r.eigen_smooth, "/render/eigen/smooth"}, {&r.eigen_folded, "/render/eigen/folded"}}) {
+    if (!*eig) continue;
+    const StudyMemberEigen& e = **eig;
+    const std::string grp = g;
+    const auto nv = static_cast<hsize_t>(e.positions.size() / 3);
+    f.write(grp + "/eigenvectors", e.eigenvectors, {6, nv});
+    f.write(grp + "/positions", e.positions, {nv, 3});
+    f.write(grp + "/triangles", r.triangles, tri_dims);
+    f.write(grp + "/selected", std::vector<std::int32_t>(e.selected.begin(), e.selected.end()), {3});
+    f.set_attr(grp, "step", e.step);
+  }
+}
+
+StudySummaryRecord read_study_summary(const File& f) {
+  StudySummaryRecord r;
+  const std::string file = f.path().string();
+  r.command_line = f.attr_string("/", "command_line");
+  r.omp_threads = static_cast<int>(f.attr_int("/", "omp_threads"));
+  const ConfigText c = read_config(f);
+  r.config_toml = c.toml;
+  r.config_json = c.json;
+  r.study = f.attr_string("/", "study");
+  r.dt = f.attr_double("/", "dt");
+  r.reference_member = f.attr_int("/", "reference_member");
+  r.grid_a = f.read_double("/grid/a");
+  r.grid_b = f.read_double("/grid/b");
+  r.steps = f.read_int64("/steps");
+  const size_t ns = r.steps.size(), cells = ns * r.grid_a.size() * r.grid_b.size();
+  r.t = checked(f, "/t", f.read_double("/t"), ns);
+  r.frob = checked(f, "/frob", f.read_double("/frob"), cells);
+  r.frob_A = checked(f, "/frob_A", f.read_double("/frob_A"), cells);
+  r.norm_b = checked(f, "/norm_b", f.read_double("/norm_b"), cells);
+  r.gi = checked(f, "/gi", f.read_double("/gi"), cells);
+  // Textures in the order of the detail objects (the configuration's), as in the member files.
+  const nlohmann::json members = [&] {
+    try {
+      return nlohmann::json::parse(f.read_string("/members_json"));
+    } catch (const nlohmann::json::exception& e) {
+      throw DataError("h5-schema", file + ": /members_json is not JSON (" + e.what() + ")");
+    }
+  }();
+  if (!members.is_object()) throw DataError("h5-schema", file + ": /members_json must be a JSON object");
+  for (const auto& [name, detail] : members.items())
+    r.members.emplace_back(name, parse_study_member_detail(detail.dump(), file + ": /members_json " + name));
+  std::vector<std::string> names = f.exists("/corr") ? f.list("/corr") : std::vector<std::string>{};
+  if (!r.members.empty()) {
+    std::vector<std::string> ordered;
+    for (const StudyMemberDetail& d : r.members.front().second)
+      if (std::find(ordered.begin(), ordered.end(), d.texture) == ordered.end()) ordered.push_back(d.texture);
+    for (const std::string& n : names)
+      if (std::find(ordered.begin(), ordered.end(), n) == ordered.end()) ordered.push_back(n);
+    names = ordered;
+  }
+  for (const std::string& n : names) {
+    StudySummaryTexture t;
+    t.name = n;
+    t.corr_plain = checked(f, "/corr/" + n + "/plain", f.read_double("/corr/" + n + "/plain"), cells);
+    t.corr_area = checked(f, "/corr/" + n + "/area", f.read_double("/corr/" + n + "/area"), cells);
+    t.corr_reverse_plain =
+        checked(f, "/corr_reverse/" + n + "/plain", f.read_double("/corr_reverse/" + n + "/plain"), cells);
+    t.corr_reverse_area =
+        checked(f, "/corr_reverse/" + n + "/area", f.read_double("/corr_reverse/" + n + "/area"), cells);
+    const std::string m = "/map/" + n;
+    t.flipped_area_fraction =
+        checked(f, m + "/flipped_area_fraction", f.read_double(m + "/flipped_area_fraction"), cells);
+    t.degree = checked(f, m + "/degree", f.read_double(m + "/degree"), cells);
+    for (std::int32_t code : checked(f, "/status/" + n, f.read_int32("/status/" + n), cells)) {
+      if (code < 0 || code >= static_cast<std::int32_t>(kComparisonStatuses.size()))
+        throw DataError("h5-schema", file + ": /status/" + n + " holds " + std::to_string(code) +
+                                         ", not a status code (" + status_codes_legend() + ")");
+      t.status.push_back(static_cast<ComparisonStatus>(code));
+    }
+    t.selection = checked(f, "/selection/" + n, f.read_int32("/selection/" + n), 3 * cells);
+    r.textures.push_back(std::move(t));
+  }
+  r.render_step = f.attr_int("/render/members", "step");
+  if (f.has_attr("/render/members", "texture")) r.render_texture = f.attr_string("/render/members", "texture");
+  for (const std::string& n : f.list("/render/members")) {
+    const std::string g = "/render/members/" + n;
+    StudySummaryMemberSurface s;
+    s.name = n;
+    s.a = f.attr_double(g, "a");
+    s.b = f.attr_double(g, "b");
+    s.positions = f.read_double(g + "/positions");
+    s.texture = f.read_double(g + "/texture");
+    if (r.triangles.empty()) r.triangles = f.read_int32(g + "/triangles");
+    r.render_members.push_back(std::move(s));
+  }
+  for (auto [eig, g] : {std::pair{&r.eigen_smooth, "/render/eigen/smooth"}, {&r.eigen_folded, "/render/eigen/folded"}}) {
+    const std::string grp = g;
+    if (!f.exists(grp)) continue;
+    StudyMemberEigen e;
+    e.eigenvectors = f.read_double(grp + "/eigenvectors");
+    e.positions = f.read_double(grp + "/positions");
+    const auto sel = checked(f, grp + "/selected", f.read_int32(grp + "/selected"), 3);
+    std::copy(sel.begin(), sel.end(), e.selected.begin());
+    e.step = f.attr_int(grp, "step");
+    if (r.triangles.empty()) r.triangles = f.read_int32(grp + "/triangles");
+    *eig = std::move(e);
+  }
+  return r;
+}
+
+}  // namespace cf::h5

@@ -1,0 +1,122 @@
+#include "host/study/simulate_members.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "host/core/error.hpp"
+#include "host/gen/generate.hpp"
+#include "host/io/mesh_io.hpp"
+#include "host/mesh/reorder.hpp"
+#include "host/sim/simulation.hpp"
+#include "host/study/member_files.hpp"
+
+namespace cf {
+namespace fs = std::filesystem;
+
+StudyPrepared prepare_study(const StudyConfig& cfg, bool quiet) {
+  StudyPrepared p;
+  make_output_dirs(cfg.out_dir / "members");
+  remove_stale_temporaries(cfg.out_dir);
+  remove_stale_temporaries(cfg.out_dir / "members");
+  std::string mesh_path = cfg.mesh_path;
+  if (mesh_path.empty()) {
+    // Generated once; later runs (resume, --member tasks, --merge) reuse the same file, so every
+    // member simulates the same mesh whatever gmsh would do on another machine.
+    mesh_path = (cfg.out_dir / "reference.mesh").string();
+    if (!fs::exists(mesh_path)) {
+      if (!quiet) spdlog::info("study: generating the reference mesh {}", mesh_path);
+      TetMesh g = generate_ellipsoid(*cfg.generate);
+      write_tet_mesh(g, mesh_path);
+    }
+  }
+  p.mesh = load_tet_mesh(mesh_path);
+  p.norm = normalize_mesh(p.mesh);
+  reorder_for_locality(p.mesh);
+  // Refused before the probe allocates a solver (host/sim/run.hpp; the limit comes from
+  // --memory-limit via CORTEXFOLD_MEMORY_LIMIT, else the available memory).
+  TetSurface surf = extract_surface(p.mesh);
+  // compare_surfaces needs eigenpairs + 2 vertices; every member's surface has the reference's.
+  const long long nv = surf.surface.num_vertices(), pairs = cfg.compare.eigen.num_pairs;
+  if (nv < pairs + 2)
+    throw UsageError(fmt::format("{}: {} eigenpairs need at least {} surface vertices; the reference surface of {} has "
+                                 "{}: lower analysis.eigenpairs or refine the mesh",
+                                 cfg.eigenpairs_where.empty() ? cfg.source + ": analysis.eigenpairs (default)"
+                                                              : cfg.eigenpairs_where,
+                                 pairs, pairs + 2, mesh_path, nv));
+  p.run_memory =
+      estimate_run_memory(p.mesh.num_nodes(), p.mesh.num_tets(), surf.surface.num_vertices(), surf.surface.num_faces(),
+                          cfg.snapshot_steps.size() + cfg.snapshot_t.size() + 2, false);
+  check_run_memory(p.run_memory, resolve_memory_limit(""), mesh_path);
+  Simulation probe(p.mesh, std::move(surf), cfg.sim);
+  p.sim = probe.config();
+  p.dt = probe.dt();
+  std::vector<long long> req = cfg.snapshot_steps;
+  for (double t : cfg.snapshot_t) req.push_back(std::llround(t / p.dt));
+  if (req.empty()) throw UsageError(cfg.source + ": [snapshots] needs steps or t");
+  p.steps = *std::max_element(req.begin(), req.end());
+  if (p.steps <= 0) throw UsageError(cfg.source + ": [snapshots]: the last snapshot must be after step 0");
+  p.snapshot_steps = resolve_snapshot_steps(req, p.steps);
+  return p;
+}
+
+void simulate_member(const StudyConfig& cfg, const StudyPrepared& p, const Member& m, const StudyOptions& opt) {
+  const fs::path out = member_result_path(cfg.out_dir, m);
+  const MemberLock lock(fs::path(out.string() + ".lock"), fmt::format("member {} {}", m.index, m.name()), opt.quiet);
+  if (is_complete(out)) {
+    if (!opt.quiet) spdlog::info("study: member {} ({}) is complete, skipped", m.index, m.name());
+    return;
+  }
+  RunSpec spec;
+  spec.mesh = p.mesh;
+  spec.norm = p.norm;
+  spec.cfg = p.sim;
+  spec.config_toml = cfg.toml_text;
+  spec.perturb_a = m.a;
+  spec.perturb_b = m.b;
+  spec.steps = p.steps;
+  spec.snapshot_steps = p.snapshot_steps;
+  spec.out = out;
+  spec.checkpoint_every = cfg.checkpoint_every;
+  spec.checkpoint_seconds = cfg.checkpoint_seconds;
+  spec.resume = true;
+  spec.quiet = opt.quiet;
+  spec.label = fmt::format("member {} {}", m.index, m.name());
+  spec.command_line = fmt::format("cortexfold study {} --member {}", opt.config_path, m.index);
+  try {
+    run_simulation(spec);
+  } catch (const DataError& e) {
+    const std::string what = e.what();
+    if (what.find(m.name()) != std::string::npos) throw;
+    throw DataError(e.kind(), fmt::format("member {} ({}): {}", m.index, m.name(), what));
+  }
+}
+
+void resolve_jobs(const StudyConfig& cfg, const StudyOptions& opt, const StudyPrepared& p, int pending,
+                  MemberProcessSpec& spec) {
+  spec.jobs = 1;
+  const int threads = omp_get_max_threads();
+  const long long requested = opt.jobs >= 0 ? opt.jobs : cfg.jobs;
+  // Under MPI (a barrier is set) ranks are the parallelism; forking an MPI process is unsafe.
+  if (opt.mpi_size > 1 || opt.barrier || opt.member >= 0 || opt.binary.empty() || pending < 2 || requested == 1) return;
+  long long j = requested > 0 ? requested : threads;
+  if (requested == 0) {
+    const size64_t per_member = p.run_memory.total();
+    const MemoryLimit limit = resolve_memory_limit("");
+    if (limit.enforce && per_member > 0) j = std::min<long long>(j, std::max<long long>(1, limit.bytes / per_member));
+  }
+  j = std::min<long long>(j, pending);
+  if (j < 2) return;
+  spec.jobs = static_cast<int>(j);
+  spec.threads_per_job = std::max(1, threads / spec.jobs);
+  spec.binary = opt.binary;
+  spec.quiet = opt.quiet;
+  spec.base_args = {"study"};
+  if (!opt.config_path.empty()) spec.base_args.push_back(opt.config_path);
+  spec.base_args.insert(spec.base_args.end(), {"--out", fs::absolute(cfg.out_dir).string(), "--quiet", "--no-figures"});
+}
+
+}  // namespace cf

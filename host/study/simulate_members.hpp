@@ -1,0 +1,40 @@
+#pragma once
+// The simulation side of a study: the reference mesh and the resolved run parameters every
+// member shares, one member's simulation, and how many members run at once.
+#include <vector>
+
+#include "host/mesh/tet_mesh.hpp"
+#include "host/sim/run.hpp"
+#include "host/study/local_jobs.hpp"
+#include "host/study/study.hpp"
+
+namespace cf {
+
+/// What every member run shares, resolved once per process.
+struct StudyPrepared {
+  TetMesh mesh;  ///< normalised, reordered reference mesh
+  Normalization norm;
+  SimConfig sim;  ///< resolved (a estimated from the reference mesh when not given)
+  double dt = 0;
+  long long steps = 0;
+  std::vector<long long> snapshot_steps;  ///< resolved, includes 0 and steps
+  RunMemoryEstimate run_memory;           ///< one member run (checked here, caps --jobs)
+};
+
+/// Creates <out>/members, removes stale temporaries, generates the reference mesh once into
+/// <out>/reference.mesh when the config has no mesh.path (later runs reuse that file), loads,
+/// normalises and reorders it, checks one member run's memory and resolves dt, the steps and
+/// the snapshot steps. UsageError for eigenpairs the reference surface cannot have.
+StudyPrepared prepare_study(const StudyConfig& cfg, bool quiet);
+
+/// Simulates member m into <out>/members/<name>.h5 under its lock (resumed from its checkpoint,
+/// skipped when complete). A DataError names the member.
+void simulate_member(const StudyConfig& cfg, const StudyPrepared& p, const Member& m, const StudyOptions& opt);
+
+/// How many members run at once (StudyConfig::jobs, --jobs): 1 under MPI, for --member, without
+/// the executable's path, or with one thread; otherwise the request, or auto = one per thread
+/// capped by the memory limit (each child is one member run: host/sim/run.hpp's estimate).
+void resolve_jobs(const StudyConfig& cfg, const StudyOptions& opt, const StudyPrepared& p, int pending,
+                  MemberProcessSpec& spec);
+
+}  // namespace cf

@@ -1,0 +1,258 @@
+#include "host/study/study_analysis.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "host/analysis/affine_fit.hpp"
+#include "host/core/error.hpp"
+#include "host/output/h5file.hpp"
+#include "host/output/schema.hpp"
+#include "host/study/member_files.hpp"
+
+namespace cf {
+namespace fs = std::filesystem;
+using analysis::TextureKind;
+using h5::ComparisonStatus;
+
+namespace {
+
+MatX3r map_back(const MatX3r& Y, const Member& m) {
+  const Eigen::Matrix3d Mi = m.M().inverse();
+  MatX3r out(Y.rows(), 3);
+  for (Eigen::Index i = 0; i < Y.rows(); ++i) out.row(i) = (Mi * Y.row(i).transpose()).transpose();
+  return out;
+}
+
+template <class M>
+std::vector<double> flat(const M& x) {
+  return std::vector<double>(x.data(), x.data() + x.size());
+}
+
+// Adds the member's name to a DataError that does not already carry it.
+[[noreturn]] void rethrow_naming(const DataError& e, const Member& m) {
+  const std::string what = e.what();
+  if (what.find(m.name()) != std::string::npos) throw e;
+  throw DataError(e.kind(), fmt::format("member {} ({}): {}", m.index, m.name(), what));
+}
+
+}  // namespace
+
+ComparisonStatus comparison_status(const analysis::CompareResult& r) {
+  if (r.a.status != "OK") return h5::status_from_name(r.a.status);
+  if (r.b.status != "OK") return h5::status_from_name(r.b.status);
+  if (r.r_ab.ok && r.r_ba.ok) return ComparisonStatus::Ok;
+  return h5::status_from_name(r.r_ab.status);
+}
+
+bool render_member(const StudyConfig& cfg, const Member& m) {
+  if (!cfg.render) return false;
+  auto pick = [](const std::vector<double>& v, double x) {
+    return x == v.front() || x == v.back() || std::abs(x - 1.0) < 1e-12;
+  };
+  return pick(cfg.grid.a.values, m.a) && pick(cfg.grid.b.values, m.b);
+}
+
+h5::StudyMemberRecord analyse_member(const StudyConfig& cfg, const StudyPrepared& p, const Member& m,
+                                     const Member& ref, bool render, bool reference_render) {
+  auto R = h5::File::open_read(member_result_path(cfg.out_dir, ref));
+  auto F = h5::File::open_read(member_result_path(cfg.out_dir, m));
+  const MatX3i tri = h5::read_surface_group(R).triangles_local;
+  const auto& steps = p.snapshot_steps;
+  const size_t nt = cfg.textures.size();
+  h5::StudyMemberRecord a;
+  a.a = m.a;
+  a.b = m.b;
+  a.steps.assign(steps.begin(), steps.end());
+  a.textures.resize(nt);
+  for (size_t k = 0; k < nt; ++k) a.textures[k].name = analysis::to_string(cfg.textures[k]);
+  const auto R0 = h5::read_snapshot(R, 0, false), F0 = h5::read_snapshot(F, 0, false);
+  const analysis::AffineFit fit0 = analysis::fit_affine(R0.surface_positions, F0.surface_positions);
+  for (size_t s = 0; s < steps.size(); ++s) {
+    const auto rs = h5::read_snapshot(R, steps[s], false), ms = h5::read_snapshot(F, steps[s], false);
+    const analysis::AffineDrift d =
+        analysis::affine_drift(analysis::fit_affine(rs.surface_positions, ms.surface_positions), fit0);
+    a.frob.push_back(d.frob_M);
+    a.frob_A.push_back(d.frob_A);
+    a.norm_b.push_back(d.norm_b);
+    a.gi.push_back(ms.gi);
+    SurfaceMesh SA{rs.surface_positions, tri, "reference step " + std::to_string(steps[s])};
+    SurfaceMesh SB{map_back(ms.surface_positions, m), tri, m.name() + " step " + std::to_string(steps[s])};
+    for (size_t k = 0; k < nt; ++k) {
+      h5::StudyMemberTexture& t = a.textures[k];
+      analysis::CompareOptions o = cfg.compare;
+      o.texture = cfg.textures[k];
+      analysis::CompareResult r;
+      std::string status_text;
+      ComparisonStatus status = ComparisonStatus::Other;
+      try {
+        r = analysis::compare_surfaces(SA, SB, o);
+        status_text = r.status;
+        status = comparison_status(r);
+      } catch (const DataError& e) {
+        // A surface the analysis refuses (e.g. self-touching after folding) is a status of this
+        // member and step, not the end of the study.
+        status_text = std::string("OTHER: ") + e.what();
+        r.r_ab.r = r.r_ba.r = r.r_ab_weighted.r = r.r_ba_weighted.r = NAN;
+      }
+      // The paper's direction: the member's texture resampled onto the reference's sphere.
+      t.corr.push_back(r.r_ba.r);
+      t.corr_area.push_back(r.r_ba_weighted.r);
+      t.corr_rev.push_back(r.r_ab.r);
+      t.corr_rev_area.push_back(r.r_ab_weighted.r);
+      t.status.push_back(status);
+      for (int c = 0; c < 3; ++c) t.selection.push_back(r.b.selection.index[static_cast<size_t>(c)]);
+      t.flipped_area_fraction.push_back(r.b.quality.flipped_area_fraction);
+      t.degree.push_back(r.b.quality.degree);
+      a.detail.push_back({static_cast<std::int64_t>(steps[s]), t.name, status_text, r.b.selection.index,
+                          r.a.selection.index, static_cast<std::int64_t>(r.b.quality.flipped), r.b.quality.degree,
+                          r.smooth_time});
+      const bool last = s + 1 == steps.size();
+      if (last && render && k + 1 == nt) a.render = h5::StudyMemberSurface{flat(SB.V), flat(r.b.texture), t.name};
+      // Eigenfunctions of the reference at the first snapshot after 0 ("smooth") and the last
+      // ("folded"), from the last texture's comparison.
+      if (reference_render && k + 1 == nt && (s == 1 || last) && r.a.eig.vectors.cols() >= 7) {
+        const Eigen::Index nv = r.a.eig.vectors.rows();
+        h5::StudyMemberEigen e;
+        e.step = static_cast<std::int64_t>(steps[s]);
+        e.eigenvectors.resize(static_cast<size_t>(6 * nv));
+        for (int j = 0; j < 6; ++j)
+          for (Eigen::Index i = 0; i < nv; ++i)
+            e.eigenvectors[static_cast<size_t>(j * nv + i)] = r.a.eig.vectors(i, j + 1);
+        e.positions = flat(SA.V);
+        std::copy(r.a.selection.index.begin(), r.a.selection.index.end(), e.selected.begin());
+        (s == 1 ? a.eigen_smooth : a.eigen_folded) = std::move(e);
+      }
+    }
+  }
+  return a;
+}
+
+void analyse_member_cached(const StudyConfig& cfg, const StudyPrepared& p, const Member& m, const Member& ref) {
+  const fs::path out = member_analysis_path(cfg.out_dir, m);
+  if (is_complete(out)) return;
+  try {
+    const h5::StudyMemberRecord rec = analyse_member(cfg, p, m, ref, render_member(cfg, m), m.index == ref.index);
+    auto A = h5::File::create(out);
+    h5::write_study_member(A, rec);
+    A.commit();
+  } catch (const DataError& e) {
+    rethrow_naming(e, m);
+  }
+}
+
+h5::StudySummaryRecord gather_summary(const StudyConfig& cfg, const StudyPrepared& p,
+                                      const std::vector<Member>& members, const Member& ref) {
+  const size_t na = cfg.grid.a.values.size(), nb = cfg.grid.b.values.size(), ns = p.snapshot_steps.size();
+  const size_t cells = ns * na * nb;
+  h5::StudySummaryRecord S;
+  S.command_line = "cortexfold study " + cfg.source;
+  S.omp_threads = omp_get_max_threads();
+  S.config_toml = cfg.toml_text;
+  S.config_json = sim_config_to_json(p.sim);
+  S.study = cfg.name;
+  S.grid_a = cfg.grid.a.values;
+  S.grid_b = cfg.grid.b.values;
+  S.steps.assign(p.snapshot_steps.begin(), p.snapshot_steps.end());
+  for (std::int64_t s : S.steps) S.t.push_back(static_cast<double>(s) * p.dt);
+  S.dt = p.dt;
+  S.reference_member = ref.index;
+
+  std::vector<h5::StudyMemberRecord> recs;
+  for (const Member& m : members) {
+    const fs::path path = member_analysis_path(cfg.out_dir, m);
+    try {
+      recs.push_back(h5::read_study_member(h5::File::open_read(path)));
+    } catch (const DataError& e) {
+      rethrow_naming(e, m);
+    }
+    if (recs.back().steps != S.steps)
+      throw DataError("stale-member", fmt::format("{}: member {} ({}) was analysed at other snapshot steps than this "
+                                                  "study's; delete the file to recompute it",
+                                                  path.string(), m.index, m.name()));
+  }
+  auto cell = [&](const Member& m, size_t s) {
+    return (s * na + static_cast<size_t>(m.ia)) * nb + static_cast<size_t>(m.ib);
+  };
+  auto grid_of = [&](auto pick) {
+    std::vector<double> g(cells, NAN);
+    for (size_t i = 0; i < members.size(); ++i) {
+      const std::vector<double>& v = pick(recs[i]);
+      for (size_t s = 0; s < ns; ++s) g[cell(members[i], s)] = v[s];
+    }
+    return g;
+  };
+  S.frob = grid_of([](const h5::StudyMemberRecord& r) -> const std::vector<double>& { return r.frob; });
+  S.frob_A = grid_of([](const h5::StudyMemberRecord& r) -> const std::vector<double>& { return r.frob_A; });
+  S.norm_b = grid_of([](const h5::StudyMemberRecord& r) -> const std::vector<double>& { return r.norm_b; });
+  S.gi = grid_of([](const h5::StudyMemberRecord& r) -> const std::vector<double>& { return r.gi; });
+  for (TextureKind tk : cfg.textures) {
+    const std::string tn = analysis::to_string(tk);
+    std::vector<const h5::StudyMemberTexture*> tex;
+    for (size_t i = 0; i < members.size(); ++i) {
+      const auto& ts = recs[i].textures;
+      const auto it = std::find_if(ts.begin(), ts.end(), [&](const auto& t) { return t.name == tn; });
+      if (it == ts.end())
+        throw DataError("stale-member",
+                        fmt::format("{}: member {} ({}) has no {} analysis; delete the file to recompute it",
+                                    member_analysis_path(cfg.out_dir, members[i]).string(), members[i].index,
+                                    members[i].name(), tn));
+      tex.push_back(&*it);
+    }
+    auto tgrid = [&](std::vector<double> h5::StudyMemberTexture::*field) {
+      std::vector<double> g(cells, NAN);
+      for (size_t i = 0; i < members.size(); ++i)
+        for (size_t s = 0; s < ns; ++s) g[cell(members[i], s)] = (tex[i]->*field)[s];
+      return g;
+    };
+    h5::StudySummaryTexture t;
+    t.name = tn;
+    t.corr_plain = tgrid(&h5::StudyMemberTexture::corr);
+    t.corr_area = tgrid(&h5::StudyMemberTexture::corr_area);
+    t.corr_reverse_plain = tgrid(&h5::StudyMemberTexture::corr_rev);
+    t.corr_reverse_area = tgrid(&h5::StudyMemberTexture::corr_rev_area);
+    t.flipped_area_fraction = tgrid(&h5::StudyMemberTexture::flipped_area_fraction);
+    t.degree = tgrid(&h5::StudyMemberTexture::degree);
+    t.status.assign(cells, ComparisonStatus::Other);
+    t.selection.assign(cells * 3, 0);
+    for (size_t i = 0; i < members.size(); ++i)
+      for (size_t s = 0; s < ns; ++s) {
+        const size_t c = cell(members[i], s);
+        t.status[c] = tex[i]->status[s];
+        for (size_t q = 0; q < 3; ++q) t.selection[c * 3 + q] = tex[i]->selection[s * 3 + q];
+      }
+    S.textures.push_back(std::move(t));
+  }
+  for (size_t i = 0; i < members.size(); ++i) S.members.emplace_back(members[i].name(), recs[i].detail);
+  // Figure data: the surfaces of the corner and centre members, the reference's eigenfunctions.
+  auto R = h5::File::open_read(member_result_path(cfg.out_dir, ref));
+  const MatX3i tri = h5::read_surface_group(R).triangles_local;
+  S.triangles.assign(tri.data(), tri.data() + tri.size());
+  S.render_step = p.snapshot_steps.back();
+  for (size_t i = 0; i < members.size(); ++i) {
+    if (!recs[i].render) continue;
+    S.render_members.push_back({members[i].name(), members[i].a, members[i].b, recs[i].render->positions,
+                                recs[i].render->texture});
+    S.render_texture = recs[i].render->texture_name;
+  }
+  const auto r = static_cast<size_t>(std::find_if(members.begin(), members.end(),
+                                                  [&](const Member& m) { return m.index == ref.index; }) -
+                                     members.begin());
+  S.eigen_smooth = recs[r].eigen_smooth;
+  S.eigen_folded = recs[r].eigen_folded;
+  return S;
+}
+
+fs::path write_summary(const StudyConfig& cfg, const StudyPrepared& p, const std::vector<Member>& members,
+                       const Member& ref) {
+  const h5::StudySummaryRecord rec = gather_summary(cfg, p, members, ref);
+  const fs::path path = cfg.out_dir / "summary.h5";
+  auto S = h5::File::create(path);
+  h5::write_study_summary(S, rec);
+  S.commit();
+  return path;
+}
+
+}  // namespace cf

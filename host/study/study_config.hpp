@@ -1,0 +1,75 @@
+#pragma once
+// A study's configuration: TOML (docs/configuration.md), the study's own sections [study],
+// [mesh], [grid], [snapshots], [analysis], [parallel] beside the model's sections
+// ([mechanics], [growth], [core], [contact], [solver]; host/sim/sim_config.hpp). Unknown keys
+// are rejected; every bad value is a UsageError naming the file, line and key.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "host/analysis/compare.hpp"
+#include "host/gen/generate.hpp"
+#include "host/sim/sim_config.hpp"
+#include "host/study/grid.hpp"
+
+namespace cf {
+
+/// Bounds of every grid value and of 1/(ab): each axis of M_ab = diag(a, b, 1/(ab)) is scaled by
+/// at most a factor 2 either way. The study compares small perturbations of the reference (the
+/// paper: 0.9..1.1); the run's time step comes from the reference mesh's spacing, and a mesh
+/// squeezed far below it no longer matches the model's element layers through the cortex.
+inline constexpr double kGridMin = 0.5, kGridMax = 2.0;
+/// Largest [analysis] smooth_steps (as `cortexfold compare --smooth-steps`).
+inline constexpr long long kMaxSmoothSteps = 10000;
+/// Largest [analysis] eigenpairs (as `cortexfold compare --eigenpairs`).
+inline constexpr long long kMaxEigenpairs = 500;
+
+struct StudyConfig {
+  std::string name = "study";
+  std::filesystem::path out_dir = "out";
+  std::string source = "<embedded default>";  ///< where the config came from (messages)
+  std::string toml_text;                      ///< the configuration as given
+  // [mesh]
+  std::string mesh_path;                  ///< relative paths are relative to the config file
+  std::string mesh_path_where;            ///< "file:line: mesh.path" for messages
+  std::optional<EllipsoidSpec> generate;  ///< when no path: generated once
+  // [grid]
+  StudyGrid grid;
+  // [snapshots]: steps, or model times t (converted with the run's dt)
+  std::vector<long long> snapshot_steps;
+  std::vector<double> snapshot_t;
+  // [analysis]
+  analysis::CompareOptions compare;  ///< texture is set per texture below
+  std::vector<analysis::TextureKind> textures{analysis::kStudyDefaultTextures.begin(),
+                                              analysis::kStudyDefaultTextures.end()};
+  std::string eigenpairs_where;  ///< "file:line: analysis.eigenpairs" (checked against the mesh)
+  // [parallel]
+  long long checkpoint_every = 0;
+  double checkpoint_seconds = 120;
+  /// Members simulated at the same time as child processes (host/study/local_jobs.hpp);
+  /// 0 = auto: one per OpenMP thread, each on one thread, capped by the memory limit and the
+  /// number of members still to run; 1 = one after the other with every thread.
+  long long jobs = 0;
+  // model
+  SimConfig sim;
+  bool render = true;  ///< store the surfaces and eigenfunctions the figures need
+};
+
+/// The embedded default study (a brain-proportioned graded ellipsoid, 3 x 3 grid); its text.
+const char* default_study_toml();
+
+/// Parses and validates a study config (UsageError naming file, line and key).
+StudyConfig parse_study_config(const std::string& toml_text, const std::string& source,
+                               const std::filesystem::path& base_dir);
+StudyConfig load_study_config(const std::string& path);  ///< "" = the embedded default
+
+/// The embedded default study (a brain-proportioned graded ellipsoid, 3 x 3 grid); its text.
+const char* default_study_toml();
+
+/// Parses and validates a study config (UsageError naming file, line and key).
+StudyConfig parse_study_config(const std::string& toml_text, const std::string& source,
+                               const std::filesystem::path& base_dir);
+StudyConfig load_study_config(const std::string& path);  ///< "" = the embedded default
+
+}  // namespace cf
