@@ -61,5 +61,35 @@ TEST(StudyConfig, RejectsBadValuesNamingTheKey) {
   expect_usage("[mesh.generate]\nsize = 0.1\n[mechanics]\nmu_grey = 2\n", "mu_grey");
 }
 
+TEST(StudyConfig, RefusesRequestsThatWouldNeverFinishOrNeverWork) {
+  auto expect_usage = [](const std::string& text, const std::string& fragment) {
+    try {
+      parse_study_config(text, "s.toml", ".");
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const UsageError& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  };
+  const std::string mesh = "[mesh.generate]\nsize = 0.1\n";
+  expect_usage(mesh + "[analysis]\nsmooth_steps = 1000000000\n", "s.toml:4: analysis.smooth_steps: must be <= 10000");
+  expect_usage(mesh + "[analysis]\neigenpairs = 1000000\n", "s.toml:4: analysis.eigenpairs: must be <= 500");
+  expect_usage("[study]\nout = \"\"\n" + mesh, "s.toml:2: study.out: must not be empty");
+  expect_usage(mesh + "[grid]\na_values = [1e-300, 1.0]\n", "s.toml:4: grid.a_values: 1e-300 is outside [0.5, 2]");
+  expect_usage(mesh + "[grid]\nb = [0.9, 3.1, 0.1]\n", "s.toml:4: grid.b: 2.1 is outside [0.5, 2]");
+  // a and b within bounds, but 1/(ab) is not.
+  expect_usage(mesh + "[grid]\na_values = [1.0, 1.9]\nb_values = [1.0, 1.9]\n", "1/(ab) = 0.277");
+}
+
+TEST(StudyConfig, AcceptsTheBoundsThemselves) {
+  const StudyConfig c = parse_study_config(
+      "[mesh.generate]\nsize = 0.1\n[grid]\na_values = [0.5, 1.0]\nb_values = [1.0, 2.0]\n[analysis]\n"
+      "smooth_steps = 10000\neigenpairs = 500\n",
+      "s.toml", ".");
+  EXPECT_EQ(c.grid.size(), 4);
+  EXPECT_EQ(c.compare.smooth_steps, 10000);
+  EXPECT_EQ(c.compare.eigen.num_pairs, 500);
+  EXPECT_NE(c.eigenpairs_where.find("s.toml:8: analysis.eigenpairs"), std::string::npos) << c.eigenpairs_where;
+}
+
 }  // namespace
 }  // namespace cf
