@@ -66,9 +66,9 @@ fs::path find_plot_script() {
 
 void make_figures(const fs::path& summary, const fs::path& outdir, bool quiet) {
   const fs::path script = find_plot_script();
-  const std::string cmd = fmt::format("/usr/bin/python3 {} {} --outdir {}{}", sh_quote(script.string()),
-                                      sh_quote(summary.string()), sh_quote(outdir.string()),
-                                      quiet ? " > /dev/null" : "");
+  const std::string cmd =
+      fmt::format("/usr/bin/python3 {} {} --outdir {}{}", sh_quote(script.string()), sh_quote(summary.string()),
+                  sh_quote(outdir.string()), quiet ? " > /dev/null" : "");
   const int rc = std::system(cmd.c_str());
   if (rc != 0)
     throw IoError("the figures were not made (" + cmd + " failed); the summary " + summary.string() +

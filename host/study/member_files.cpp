@@ -16,7 +16,9 @@
 namespace cf {
 namespace fs = std::filesystem;
 
-fs::path member_result_path(const fs::path& out_dir, const Member& m) { return out_dir / "members" / (m.name() + ".h5"); }
+fs::path member_result_path(const fs::path& out_dir, const Member& m) {
+  return out_dir / "members" / (m.name() + ".h5");
+}
 
 fs::path member_analysis_path(const fs::path& out_dir, const Member& m) {
   return out_dir / "members" / (m.name() + ".analysis.h5");

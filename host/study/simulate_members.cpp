@@ -42,11 +42,11 @@ StudyPrepared prepare_study(const StudyConfig& cfg, bool quiet) {
   // compare_surfaces needs eigenpairs + 2 vertices; every member's surface has the reference's.
   const long long nv = surf.surface.num_vertices(), pairs = cfg.compare.eigen.num_pairs;
   if (nv < pairs + 2)
-    throw UsageError(fmt::format("{}: {} eigenpairs need at least {} surface vertices; the reference surface of {} has "
-                                 "{}: lower analysis.eigenpairs or refine the mesh",
-                                 cfg.eigenpairs_where.empty() ? cfg.source + ": analysis.eigenpairs (default)"
-                                                              : cfg.eigenpairs_where,
-                                 pairs, pairs + 2, mesh_path, nv));
+    throw UsageError(fmt::format(
+        "{}: {} eigenpairs need at least {} surface vertices; the reference surface of {} has "
+        "{}: lower analysis.eigenpairs or refine the mesh",
+        cfg.eigenpairs_where.empty() ? cfg.source + ": analysis.eigenpairs (default)" : cfg.eigenpairs_where, pairs,
+        pairs + 2, mesh_path, nv));
   p.run_memory =
       estimate_run_memory(p.mesh.num_nodes(), p.mesh.num_tets(), surf.surface.num_vertices(), surf.surface.num_faces(),
                           cfg.snapshot_steps.size() + cfg.snapshot_t.size() + 2, false);

@@ -55,8 +55,8 @@ bool render_member(const StudyConfig& cfg, const Member& m) {
   return pick(cfg.grid.a.values, m.a) && pick(cfg.grid.b.values, m.b);
 }
 
-h5::StudyMemberRecord analyse_member(const StudyConfig& cfg, const StudyPrepared& p, const Member& m,
-                                     const Member& ref, bool render, bool reference_render) {
+h5::StudyMemberRecord analyse_member(const StudyConfig& cfg, const StudyPrepared& p, const Member& m, const Member& ref,
+                                     bool render, bool reference_render) {
   auto R = h5::File::open_read(member_result_path(cfg.out_dir, ref));
   auto F = h5::File::open_read(member_result_path(cfg.out_dir, m));
   const MatX3i tri = h5::read_surface_group(R).triangles_local;
@@ -233,13 +233,13 @@ h5::StudySummaryRecord gather_summary(const StudyConfig& cfg, const StudyPrepare
   S.render_step = p.snapshot_steps.back();
   for (size_t i = 0; i < members.size(); ++i) {
     if (!recs[i].render) continue;
-    S.render_members.push_back({members[i].name(), members[i].a, members[i].b, recs[i].render->positions,
-                                recs[i].render->texture});
+    S.render_members.push_back(
+        {members[i].name(), members[i].a, members[i].b, recs[i].render->positions, recs[i].render->texture});
     S.render_texture = recs[i].render->texture_name;
   }
-  const auto r = static_cast<size_t>(std::find_if(members.begin(), members.end(),
-                                                  [&](const Member& m) { return m.index == ref.index; }) -
-                                     members.begin());
+  const auto r = static_cast<size_t>(
+      std::find_if(members.begin(), members.end(), [&](const Member& m) { return m.index == ref.index; }) -
+      members.begin());
   S.eigen_smooth = recs[r].eigen_smooth;
   S.eigen_folded = recs[r].eigen_folded;
   return S;

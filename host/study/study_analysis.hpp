@@ -26,8 +26,8 @@ bool render_member(const StudyConfig& cfg, const Member& m);
 /// Member m's comparison with the reference `ref` at every snapshot step (reads both member
 /// results). `render`: keep m's last surface; `reference_render`: keep the reference's
 /// eigenfunctions at the first snapshot after 0 and at the last.
-h5::StudyMemberRecord analyse_member(const StudyConfig& cfg, const StudyPrepared& p, const Member& m,
-                                     const Member& ref, bool render, bool reference_render);
+h5::StudyMemberRecord analyse_member(const StudyConfig& cfg, const StudyPrepared& p, const Member& m, const Member& ref,
+                                     bool render, bool reference_render);
 
 /// analyse_member written atomically to <out>/members/<name>.analysis.h5, unless that file is
 /// already complete. A DataError names the member.
@@ -38,7 +38,7 @@ h5::StudySummaryRecord gather_summary(const StudyConfig& cfg, const StudyPrepare
                                       const std::vector<Member>& members, const Member& ref);
 
 /// gather_summary written atomically to <out>/summary.h5; returns its path.
-std::filesystem::path write_summary(const StudyConfig& cfg, const StudyPrepared& p,
-                                    const std::vector<Member>& members, const Member& ref);
+std::filesystem::path write_summary(const StudyConfig& cfg, const StudyPrepared& p, const std::vector<Member>& members,
+                                    const Member& ref);
 
 }  // namespace cf

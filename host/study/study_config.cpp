@@ -1,11 +1,11 @@
 #include "host/study/study_config.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
-
-#include <fmt/format.h>
 
 #include "host/core/error.hpp"
 #include "host/core/toml_reader.hpp"
@@ -74,10 +74,11 @@ AxisRange read_axis(StrictTable& g, const std::string& key) {
   const std::string used = vals.empty() ? key : key + "_values";
   for (double x : r.values)
     if (x < kGridMin || x > kGridMax)
-      throw UsageError(fmt::format("{}: {:.6g} is outside [{:g}, {:g}]: M_ab = diag(a, b, 1/(ab)) scales the mesh "
-                                   "axes, and the study compares small perturbations of the reference (the paper: "
-                                   "0.9 to 1.1)",
-                                   g.where(used), x, kGridMin, kGridMax));
+      throw UsageError(
+          fmt::format("{}: {:.6g} is outside [{:g}, {:g}]: M_ab = diag(a, b, 1/(ab)) scales the mesh "
+                      "axes, and the study compares small perturbations of the reference (the paper: "
+                      "0.9 to 1.1)",
+                      g.where(used), x, kGridMin, kGridMax));
   return r;
 }
 
@@ -86,10 +87,10 @@ void check_third_axis(StrictTable& grid, const StudyGrid& g) {
   for (const Member& m : g.members()) {
     const double c = 1.0 / (m.a * m.b);
     if (c < kGridMin || c > kGridMax)
-      throw UsageError(fmt::format("{} and grid.b: the member a = {:g}, b = {:g} scales the third axis by 1/(ab) = "
+      throw UsageError(fmt::format("{} and grid.{}: the member a = {:g}, b = {:g} scales the third axis by 1/(ab) = "
                                    "{:.6g}, outside [{:g}, {:g}]; narrow the grid",
-                                   grid.where(grid.has("a_values") ? "a_values" : "a"), m.a, m.b, c, kGridMin,
-                                   kGridMax));
+                                   grid.where(grid.has("a_values") ? "a_values" : "a"),
+                                   grid.has("b_values") ? "b_values" : "b", m.a, m.b, c, kGridMin, kGridMax));
   }
 }
 
@@ -105,7 +106,8 @@ StudyConfig parse_study_config(const std::string& text, const std::string& sourc
   st.get("name", c.name);
   std::string out = c.out_dir.string();
   st.get("out", out);
-  if (out.empty()) throw UsageError(st.where("out") + ": must not be empty (the folder of the members, summary and figures)");
+  if (out.empty())
+    throw UsageError(st.where("out") + ": must not be empty (the folder of the members, summary and figures)");
   c.out_dir = out;
   st.finish();
   StrictTable mesh = top.sub("mesh");
@@ -185,8 +187,9 @@ StudyConfig parse_study_config(const std::string& text, const std::string& sourc
     return n < 0 ? "must be >= 0" : n > kMaxSmoothSteps ? fmt::format("must be <= {}", kMaxSmoothSteps) : "";
   });
   an.get("eigenpairs", c.compare.eigen.num_pairs, [](long long n) {
-    return n < 8 ? "must be >= 8"
-                 : n > kMaxEigenpairs ? fmt::format("must be <= {} (the comparison uses u1..u6)", kMaxEigenpairs) : "";
+    return n < 8                ? "must be >= 8"
+           : n > kMaxEigenpairs ? fmt::format("must be <= {} (as `cortexfold compare --eigenpairs`)", kMaxEigenpairs)
+                                : "";
   });
   if (an.has("eigenpairs")) c.eigenpairs_where = an.where("eigenpairs");
   std::string mass = analysis::to_string(analysis::kDefaultMass);

@@ -86,4 +86,13 @@ expect_out "bad3.toml:2" "model key error names the line"
 printf '[mesh.generate]\nsize = -0.1\n' > bad4.toml
 expect_exit 2 "negative mesh size" -- "$CF" study bad4.toml --out b4
 expect_out "mesh.generate.size" "negative size names the key"
+# More eigenpairs than the reference surface can have: refused once the mesh is known, naming the
+# key, before any member runs (every comparison would fail).
+printf '[mesh.generate]\nsize = 0.3\n[analysis]\neigenpairs = 500\n' > bad5.toml
+expect_exit 2 "eigenpairs beyond the surface's vertices" -- "$CF" study bad5.toml --out b5 --quiet --no-figures
+expect_out "bad5.toml:4: analysis.eigenpairs: 500 eigenpairs need at least 502 surface vertices" "eigenpairs named with the line"
+ls b5/members/*.h5 2>/dev/null && { echo "FAIL: a member ran although the eigenpairs were refused"; fail=1; }
+# An empty --out is a command-line error.
+expect_exit 2 "empty --out" -- "$CF" study "$CFG" --out "" --quiet
+expect_out "--out: must not be empty" "empty --out named"
 finish
