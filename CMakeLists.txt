@@ -111,6 +111,12 @@ if(CORTEXFOLD_WITH_MPI)
   target_compile_definitions(cortexfold PRIVATE CORTEXFOLD_HAVE_MPI=1)
 endif()
 
+# ---------------------------------------------------------------- install
+# The figure script goes where host/study/figures.cpp looks for it: <bindir>/../share/cortexfold.
+include(GNUInstallDirs)
+install(TARGETS cortexfold RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES scripts/plot_study.py DESTINATION ${CMAKE_INSTALL_DATADIR}/cortexfold)
+
 # ---------------------------------------------------------------- tests, benchmarks, fuzzers
 if(CORTEXFOLD_BUILD_TESTS)
   enable_testing()

@@ -93,7 +93,8 @@ std::vector<double> read_len(const File& f, const std::string& path, size_t n) {
 
 void write_study_member(File& f, const StudyMemberRecord& r) {
   const size_t ns = r.steps.size();
-  for (const auto* v : {&r.frob, &r.frob_A, &r.norm_b, &r.gi}) require(v->size() == ns, "a drift array is not one per step");
+  for (const auto* v : {&r.frob, &r.frob_A, &r.norm_b, &r.gi})
+    require(v->size() == ns, "a drift array is not one per step");
   for (const StudyMemberTexture& t : r.textures) {
     for (const auto* v : {&t.corr, &t.corr_area, &t.corr_rev, &t.corr_rev_area, &t.flipped_area_fraction, &t.degree})
       require(v->size() == ns, t.name + ": an array is not one per step");
@@ -117,7 +118,8 @@ void write_study_member(File& f, const StudyMemberRecord& r) {
                        f.set_attr("/render", "texture", s.texture_name);
                      }});
   }
-  for (auto [eig, g] : {std::pair{&r.eigen_smooth, "/render/eigen/smooth"}, {&r.eigen_folded, "/render/eigen/folded"}}) {
+  for (auto [eig, g] :
+       {std::pair{&r.eigen_smooth, "/render/eigen/smooth"}, {&r.eigen_folded, "/render/eigen/folded"}}) {
     if (!*eig) continue;
     const StudyMemberEigen& e = **eig;
     const std::string grp = g;
@@ -189,8 +191,8 @@ StudyMemberRecord read_study_member(const File& f) {
       throw DataError("h5-schema", file + ": " + g + "/status or /selection does not have one entry per step");
     for (std::int32_t c : codes) {
       if (c < 0 || c >= static_cast<std::int32_t>(kComparisonStatuses.size()))
-        throw DataError("h5-schema", file + ": " + g + "/status holds " + std::to_string(c) +
-                                         ", not a status code (" + status_codes_legend() + ")");
+        throw DataError("h5-schema", file + ": " + g + "/status holds " + std::to_string(c) + ", not a status code (" +
+                                         status_codes_legend() + ")");
       t.status.push_back(static_cast<ComparisonStatus>(c));
     }
     r.textures.push_back(std::move(t));
@@ -201,7 +203,8 @@ StudyMemberRecord read_study_member(const File& f) {
     const auto it = std::find_if(r.detail.begin(), r.detail.end(), [&](const auto& d) { return d.texture == t.name; });
     return it - r.detail.begin();
   };
-  std::stable_sort(r.textures.begin(), r.textures.end(), [&](const auto& x, const auto& y) { return rank(x) < rank(y); });
+  std::stable_sort(r.textures.begin(), r.textures.end(),
+                   [&](const auto& x, const auto& y) { return rank(x) < rank(y); });
   if (f.exists("/render/positions")) {
     StudyMemberSurface s;
     s.positions = f.read_double("/render/positions");
@@ -209,7 +212,8 @@ StudyMemberRecord read_study_member(const File& f) {
     s.texture_name = f.attr_string("/render", "texture");
     r.render = std::move(s);
   }
-  for (auto [eig, g] : {std::pair{&r.eigen_smooth, "/render/eigen/smooth"}, {&r.eigen_folded, "/render/eigen/folded"}}) {
+  for (auto [eig, g] :
+       {std::pair{&r.eigen_smooth, "/render/eigen/smooth"}, {&r.eigen_folded, "/render/eigen/folded"}}) {
     const std::string grp = g;
     if (!f.exists(grp)) continue;
     StudyMemberEigen e;

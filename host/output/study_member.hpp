@@ -107,7 +107,7 @@ struct StudyMemberRecord {
   std::vector<std::int64_t> steps;
   std::vector<double> frob, frob_A, norm_b, gi;  ///< ||M(t)-M(0)||_F, ||A(t)-A(0)||_F, |b(t)-b(0)|, GI
   std::vector<StudyMemberTexture> textures;
-  std::vector<StudyMemberDetail> detail;  ///< step-major, then texture
+  std::vector<StudyMemberDetail> detail;     ///< step-major, then texture
   std::optional<StudyMemberSurface> render;  ///< at the last snapshot step
   std::optional<StudyMemberEigen> eigen_smooth, eigen_folded;
   bool operator==(const StudyMemberRecord&) const = default;

@@ -84,7 +84,8 @@ void write_study_summary(File& f, const StudySummaryRecord& r) {
     f.set_attr(g, "b", m.b);
     f.set_attr("/render/members", "texture", r.render_texture);
   }
-  for (auto [eig, g] : {std::pair{&r.eigen_smooth, "/render/eigen/smooth"}, {&r.eigen_folded, "/render/eigen/folded"}}) {
+  for (auto [eig, g] :
+       {std::pair{&r.eigen_smooth, "/render/eigen/smooth"}, {&r.eigen_folded, "/render/eigen/folded"}}) {
     if (!*eig) continue;
     const StudyMemberEigen& e = **eig;
     const std::string grp = g;
@@ -172,7 +173,8 @@ StudySummaryRecord read_study_summary(const File& f) {
     if (r.triangles.empty()) r.triangles = f.read_int32(g + "/triangles");
     r.render_members.push_back(std::move(s));
   }
-  for (auto [eig, g] : {std::pair{&r.eigen_smooth, "/render/eigen/smooth"}, {&r.eigen_folded, "/render/eigen/folded"}}) {
+  for (auto [eig, g] :
+       {std::pair{&r.eigen_smooth, "/render/eigen/smooth"}, {&r.eigen_folded, "/render/eigen/folded"}}) {
     const std::string grp = g;
     if (!f.exists(grp)) continue;
     StudyMemberEigen e;

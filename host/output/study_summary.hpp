@@ -62,8 +62,8 @@ struct StudySummaryRecord {
   std::vector<std::pair<std::string, std::vector<StudyMemberDetail>>> members;
   // figure data
   std::int64_t render_step = 0;
-  std::string render_texture;  ///< "" when no member surface is rendered
-  std::vector<std::int32_t> triangles;  ///< nf x 3, the reference surface's (shared by every surface)
+  std::string render_texture;                             ///< "" when no member surface is rendered
+  std::vector<std::int32_t> triangles;                    ///< nf x 3, the reference surface's (shared by every surface)
   std::vector<StudySummaryMemberSurface> render_members;  ///< read back in name order
   std::optional<StudyMemberEigen> eigen_smooth, eigen_folded;
   bool operator==(const StudySummaryRecord&) const = default;

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "host/core/error.hpp"
+#include "host/core/progress.hpp"
 #include "host/gen/generate.hpp"
 #include "host/io/mesh_io.hpp"
 #include "host/mesh/reorder.hpp"
@@ -117,6 +118,35 @@ void resolve_jobs(const StudyConfig& cfg, const StudyOptions& opt, const StudyPr
   spec.base_args = {"study"};
   if (!opt.config_path.empty()) spec.base_args.push_back(opt.config_path);
   spec.base_args.insert(spec.base_args.end(), {"--out", fs::absolute(cfg.out_dir).string(), "--quiet", "--no-figures"});
+}
+
+void simulate_all_members(const StudyConfig& cfg, const StudyPrepared& p, const std::vector<Member>& members,
+                          const StudyOptions& opt) {
+  Progress prog("study", static_cast<long long>(members.size()), "members", opt.quiet, 0.0);
+  long long done = 0;
+  MemberProcessSpec jobs;
+  std::vector<const Member*> pending;
+  for (const Member& m : members)
+    if (!is_complete(member_result_path(cfg.out_dir, m))) pending.push_back(&m);
+  resolve_jobs(cfg, opt, p, static_cast<int>(pending.size()), jobs);
+  if (jobs.jobs > 1) {
+    done = static_cast<long long>(members.size() - pending.size());
+    prog.update(done, "");
+    if (!opt.quiet)
+      spdlog::info("study: {} members to run, {} at a time as processes of {} thread(s) each", pending.size(),
+                   jobs.jobs, jobs.threads_per_job);
+    for (const Member* m : pending) {
+      jobs.members.push_back(m->index);
+      jobs.names.push_back(m->name());
+    }
+    run_member_processes(jobs, [&](int k) { prog.update(++done, members[static_cast<size_t>(k)].name()); });
+  } else {
+    for (const Member& m : members) {
+      if (m.index % opt.mpi_size == opt.mpi_rank) simulate_member(cfg, p, m, opt);
+      prog.update(++done, m.name());
+    }
+  }
+  prog.finish();
 }
 
 }  // namespace cf

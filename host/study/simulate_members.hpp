@@ -31,6 +31,11 @@ StudyPrepared prepare_study(const StudyConfig& cfg, bool quiet);
 /// skipped when complete). A DataError names the member.
 void simulate_member(const StudyConfig& cfg, const StudyPrepared& p, const Member& m, const StudyOptions& opt);
 
+/// Simulates every member that is not complete: as child processes (resolve_jobs) or one after
+/// the other in this process; under MPI only this rank's share (index % size == rank).
+void simulate_all_members(const StudyConfig& cfg, const StudyPrepared& p, const std::vector<Member>& members,
+                          const StudyOptions& opt);
+
 /// How many members run at once (StudyConfig::jobs, --jobs): 1 under MPI, for --member, without
 /// the executable's path, or with one thread; otherwise the request, or auto = one per thread
 /// capped by the memory limit (each child is one member run: host/sim/run.hpp's estimate).

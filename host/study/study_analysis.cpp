@@ -2,9 +2,11 @@
 
 #include <fmt/format.h>
 #include <omp.h>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "host/analysis/affine_fit.hpp"
 #include "host/core/error.hpp"
@@ -245,14 +247,39 @@ h5::StudySummaryRecord gather_summary(const StudyConfig& cfg, const StudyPrepare
   return S;
 }
 
-fs::path write_summary(const StudyConfig& cfg, const StudyPrepared& p, const std::vector<Member>& members,
-                       const Member& ref) {
-  const h5::StudySummaryRecord rec = gather_summary(cfg, p, members, ref);
-  const fs::path path = cfg.out_dir / "summary.h5";
+fs::path write_summary(const fs::path& path, const h5::StudySummaryRecord& rec) {
   auto S = h5::File::create(path);
   h5::write_study_summary(S, rec);
   S.commit();
   return path;
+}
+
+// Comparisons without correlations are statuses of the summary, not errors; but a study where
+// not one comparison gave a correlation (not even the reference with itself) has no result,
+// and a partial failure is said, not left to be found in /status.
+void report_failed_comparisons(const h5::StudySummaryRecord& s, const fs::path& summary) {
+  std::map<std::string, long long> by_status;
+  long long total = 0, failed = 0;
+  std::string first;
+  for (const auto& t : s.textures)
+    for (h5::ComparisonStatus st : t.status) {
+      ++total;
+      if (st == h5::ComparisonStatus::Ok) continue;
+      ++failed;
+      ++by_status[std::string(h5::status_name(st))];
+    }
+  if (failed == 0) return;
+  for (const auto& [name, detail] : s.members)
+    for (const auto& d : detail)
+      if (first.empty() && d.status != "OK")
+        first = name + " step " + std::to_string(d.step) + " " + d.texture + ": " + d.status;
+  std::string counts;
+  for (const auto& [name, n] : by_status) counts += fmt::format("{}{} {}", counts.empty() ? "" : ", ", n, name);
+  const std::string msg = fmt::format("{}: {} of {} comparisons gave no correlation ({}); the first: {}",
+                                      summary.string(), failed, total, counts, first);
+  if (failed == total)
+    throw DataError("study-failed", msg + "; check [analysis] (eigenpairs, smooth_time) and the mesh");
+  spdlog::warn("{} (see /status and /members_json)", msg);
 }
 
 }  // namespace cf

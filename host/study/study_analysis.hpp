@@ -37,8 +37,13 @@ void analyse_member_cached(const StudyConfig& cfg, const StudyPrepared& p, const
 h5::StudySummaryRecord gather_summary(const StudyConfig& cfg, const StudyPrepared& p,
                                       const std::vector<Member>& members, const Member& ref);
 
-/// gather_summary written atomically to <out>/summary.h5; returns its path.
-std::filesystem::path write_summary(const StudyConfig& cfg, const StudyPrepared& p, const std::vector<Member>& members,
-                                    const Member& ref);
+/// The summary written atomically to `path`; returns it.
+std::filesystem::path write_summary(const std::filesystem::path& path, const h5::StudySummaryRecord& rec);
+
+/// Comparisons without a correlation are statuses of the summary, not errors; but a study in
+/// which not one comparison gave a correlation (not even the reference with itself) has no
+/// result: DataError naming the summary and the first failure. Some failed: a warning with the
+/// counts per status.
+void report_failed_comparisons(const h5::StudySummaryRecord& s, const std::filesystem::path& summary);
 
 }  // namespace cf

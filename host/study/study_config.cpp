@@ -87,10 +87,11 @@ void check_third_axis(StrictTable& grid, const StudyGrid& g) {
   for (const Member& m : g.members()) {
     const double c = 1.0 / (m.a * m.b);
     if (c < kGridMin || c > kGridMax)
-      throw UsageError(fmt::format("{} and grid.{}: the member a = {:g}, b = {:g} scales the third axis by 1/(ab) = "
-                                   "{:.6g}, outside [{:g}, {:g}]; narrow the grid",
-                                   grid.where(grid.has("a_values") ? "a_values" : "a"),
-                                   grid.has("b_values") ? "b_values" : "b", m.a, m.b, c, kGridMin, kGridMax));
+      throw UsageError(
+          fmt::format("{} and grid.{}: the member a = {:g}, b = {:g} scales the third axis by 1/(ab) = "
+                      "{:.6g}, outside [{:g}, {:g}]; narrow the grid",
+                      grid.where(grid.has("a_values") ? "a_values" : "a"), grid.has("b_values") ? "b_values" : "b", m.a,
+                      m.b, c, kGridMin, kGridMax));
   }
 }
 
