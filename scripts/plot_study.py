@@ -5,6 +5,10 @@ Run with Debian's /usr/bin/python3 (python3-h5py, python3-matplotlib, python3-nu
 
     /usr/bin/python3 scripts/plot_study.py out/summary.h5 [--outdir out/figures]
 
+`cortexfold study` runs it after writing the summary, and `cortexfold plot OUT` runs it again on
+an existing summary (docs/configuration.md, "Figures"); installed as
+<prefix>/share/cortexfold/plot_study.py.
+
 Writes, when the summary holds the data for them:
   corr_<texture>_<weighting>.png  correlation heatmaps over (a, b), one panel per step (Fig. 3)
   frob.png                        ||M(t) - M(0)||_F against t, one line per member

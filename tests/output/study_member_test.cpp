@@ -42,8 +42,14 @@ StudyMemberRecord sample(size_t ns = 3) {
       for (int c = 1; c <= 3; ++c) t.selection.push_back(c + static_cast<int>(s));
       t.flipped_area_fraction.push_back(1e-7);
       t.degree.push_back(1.0 - 1e-12);
-      r.detail.push_back({static_cast<std::int64_t>(s * 100), name, s == 1 ? "GATE(B)" : "OK", {1, 2, 3}, {3, 1, 2},
-                          static_cast<std::int64_t>(s), 1.0 - 1e-12, 2.5e-4});
+      r.detail.push_back({static_cast<std::int64_t>(s * 100),
+                          name,
+                          s == 1 ? "GATE(B)" : "OK",
+                          {1, 2, 3},
+                          {3, 1, 2},
+                          static_cast<std::int64_t>(s),
+                          1.0 - 1e-12,
+                          2.5e-4});
     }
     r.textures.push_back(t);
   }

@@ -106,9 +106,9 @@ TEST(StudySummary, LayoutTheFigureScriptReads) {
   f.read_double("/render/eigen/smooth/eigenvectors", &d);
   EXPECT_EQ(d, (std::vector<hsize_t>{6, 4}));
   EXPECT_FALSE(f.exists("/render/eigen/folded"));
-  for (const char* p : {"/grid/a", "/grid/b", "/steps", "/t", "/frob", "/frob_A", "/norm_b", "/gi",
-                        "/corr_reverse/A1/area", "/map/A1/flipped_area_fraction", "/map/A1/degree", "/members_json",
-                        "/config/toml", "/config/json"})
+  for (const char* p :
+       {"/grid/a", "/grid/b", "/steps", "/t", "/frob", "/frob_A", "/norm_b", "/gi", "/corr_reverse/A1/area",
+        "/map/A1/flipped_area_fraction", "/map/A1/degree", "/members_json", "/config/toml", "/config/json"})
     EXPECT_TRUE(f.exists(p)) << p;
   EXPECT_TRUE(f.has_attr("/", "created_utc"));
   EXPECT_EQ(f.read_string("/members_json").rfind("{\"a1.0000_b0.9000\":[{", 0), 0u);

@@ -28,8 +28,8 @@ std::string usage_message(const std::function<void()>& f) {
 
 // The cells of the row of docs/configuration.md's "Named choices" table whose first cell is `choice`.
 std::vector<std::string> doc_row(const std::string& choice) {
-  const auto path = std::filesystem::path(cf::test::test_data_dir()).parent_path().parent_path() / "docs" /
-                    "configuration.md";
+  const auto path =
+      std::filesystem::path(cf::test::test_data_dir()).parent_path().parent_path() / "docs" / "configuration.md";
   std::ifstream is(path);
   EXPECT_TRUE(is) << path;
   std::string line;
@@ -77,7 +77,8 @@ TEST(Choices, MassNamesRoundTripAndTheFirstIsTheDefault) {
 }
 
 TEST(Choices, ABadNameGetsOneMessageFromTheCommandLineAndTheConfig) {
-  EXPECT_EQ(usage_message([] { parse_texture("A9", "--texture"); }), "--texture: texture 'A9' is not one of A1, A2, A1curv");
+  EXPECT_EQ(usage_message([] { parse_texture("A9", "--texture"); }),
+            "--texture: texture 'A9' is not one of A1, A2, A1curv");
   EXPECT_EQ(usage_message([] { parse_mass("heavy", "--mass"); }), "--mass: 'heavy' is not one of: consistent, lumped");
   const std::string cfg = usage_message([] {
     parse_study_config("[mesh.generate]\nsize = 0.1\n[analysis]\ntextures = [\"A1\", \"A9\"]\n", "s.toml", ".");
