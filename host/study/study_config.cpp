@@ -95,14 +95,9 @@ void check_third_axis(StrictTable& grid, const StudyGrid& g) {
   }
 }
 
-}  // namespace
-
-StudyConfig parse_study_config(const std::string& text, const std::string& source, const fs::path& base_dir) {
-  StudyConfig c;
-  c.source = source;
-  c.toml_text = text;
-  toml::table root = parse_toml_string(text, source);
-  StrictTable top(root, source);
+// One reader per study section, in the order the sections are read (so the first error in
+// the file order of the checks is the one reported).
+void read_study_section(StrictTable& top, StudyConfig& c) {
   StrictTable st = top.sub("study");
   st.get("name", c.name);
   std::string out = c.out_dir.string();
@@ -111,6 +106,9 @@ StudyConfig parse_study_config(const std::string& text, const std::string& sourc
     throw UsageError(st.where("out") + ": must not be empty (the folder of the members, summary and figures)");
   c.out_dir = out;
   st.finish();
+}
+
+void read_mesh_section(StrictTable& top, StudyConfig& c, const fs::path& base_dir) {
   StrictTable mesh = top.sub("mesh");
   mesh.get("path", c.mesh_path);
   if (!c.mesh_path.empty() && fs::path(c.mesh_path).is_relative()) c.mesh_path = (base_dir / c.mesh_path).string();
@@ -147,7 +145,11 @@ StudyConfig parse_study_config(const std::string& text, const std::string& sourc
   }
   mesh.finish();
   if (!c.mesh_path.empty()) c.mesh_path_where = mesh.where("path");  // checked by run_study
-  if (c.mesh_path.empty() && !c.generate) throw UsageError(source + ": [mesh] needs path = \"...\" or [mesh.generate]");
+  if (c.mesh_path.empty() && !c.generate)
+    throw UsageError(c.source + ": [mesh] needs path = \"...\" or [mesh.generate]");
+}
+
+void read_grid_section(StrictTable& top, StudyConfig& c) {
   StrictTable grid = top.sub("grid");
   c.grid.a = read_axis(grid, "a");
   c.grid.b = read_axis(grid, "b");
@@ -162,10 +164,15 @@ StudyConfig parse_study_config(const std::string& text, const std::string& sourc
   }
   check_third_axis(grid, c.grid);
   grid.finish();
+}
+
+void read_snapshots_section(StrictTable& top, StudyConfig& c) {
   StrictTable sn = top.sub("snapshots");
   sn.get("steps", c.snapshot_steps, [](long long s) { return s >= 0 ? "" : "must be >= 0"; });
   sn.get("t", c.snapshot_t, [](double t) { return t >= 0 && std::isfinite(t) ? "" : "must be >= 0"; });
   sn.finish();
+  if (sn.has("steps")) c.snapshots_where = sn.where("steps");
+  if (sn.has("t")) c.snapshots_where = sn.where("t");
   if (!c.snapshot_steps.empty() || !c.snapshot_t.empty()) {
     const bool after_zero =
         std::any_of(c.snapshot_steps.begin(), c.snapshot_steps.end(), [](long long s) { return s > 0; }) ||
@@ -175,6 +182,9 @@ StudyConfig parse_study_config(const std::string& text, const std::string& sourc
                        ": the last snapshot must be after step 0 (the run ends at the last snapshot)");
   }
   if (c.snapshot_steps.empty() && c.snapshot_t.empty()) c.snapshot_steps = {500, 9000, 22000};  // the paper
+}
+
+void read_analysis_section(StrictTable& top, StudyConfig& c) {
   StrictTable an = top.sub("analysis");
   std::vector<std::string> tex;
   an.get("textures", tex);
@@ -200,11 +210,30 @@ StudyConfig parse_study_config(const std::string& text, const std::string& sourc
   c.compare.mass = analysis::parse_mass(mass, an.where("mass"));
   an.get("render", c.render);
   an.finish();
+}
+
+void read_parallel_section(StrictTable& top, StudyConfig& c) {
   StrictTable par = top.sub("parallel");
   par.get("checkpoint_every", c.checkpoint_every, [](long long n) { return n >= 0 ? "" : "must be >= 0"; });
   par.get("checkpoint_seconds", c.checkpoint_seconds, [](double s) { return s >= 0 ? "" : "must be >= 0"; });
   par.get("jobs", c.jobs, [](long long n) { return n >= 0 ? "" : "must be >= 0 (0: one per thread)"; });
   par.finish();
+}
+
+}  // namespace
+
+StudyConfig parse_study_config(const std::string& text, const std::string& source, const fs::path& base_dir) {
+  StudyConfig c;
+  c.source = source;
+  c.toml_text = text;
+  toml::table root = parse_toml_string(text, source);
+  StrictTable top(root, source);
+  read_study_section(top, c);
+  read_mesh_section(top, c, base_dir);
+  read_grid_section(top, c);
+  read_snapshots_section(top, c);
+  read_analysis_section(top, c);
+  read_parallel_section(top, c);
   // The model's sections go to the simulation's own strict parser; top.finish() is not called
   // because those keys are read there (every study section above was finished).
   apply_toml_table(root, source, c.sim, kStudySections);

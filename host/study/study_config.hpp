@@ -20,6 +20,9 @@ namespace cf {
 /// paper: 0.9..1.1); the run's time step comes from the reference mesh's spacing, and a mesh
 /// squeezed far below it no longer matches the model's element layers through the cortex.
 inline constexpr double kGridMin = 0.5, kGridMax = 2.0;
+/// Most steps a member run may take (the last snapshot / dt): beyond, the run would not end in
+/// any useful time, and step counts near 2^63 overflow.
+inline constexpr double kMaxSteps = 1e9;
 /// Largest [analysis] smooth_steps (as `cortexfold compare --smooth-steps`).
 inline constexpr long long kMaxSmoothSteps = 10000;
 /// Largest [analysis] eigenpairs (as `cortexfold compare --eigenpairs`).
@@ -39,6 +42,7 @@ struct StudyConfig {
   // [snapshots]: steps, or model times t (converted with the run's dt)
   std::vector<long long> snapshot_steps;
   std::vector<double> snapshot_t;
+  std::string snapshots_where;  ///< "file:line: snapshots.t" (or .steps) for messages
   // [analysis]
   analysis::CompareOptions compare;  ///< texture is set per texture below
   std::vector<analysis::TextureKind> textures{analysis::kStudyDefaultTextures.begin(),

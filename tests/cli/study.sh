@@ -92,6 +92,12 @@ printf '[mesh.generate]\nsize = 0.3\n[analysis]\neigenpairs = 500\n' > bad5.toml
 expect_exit 2 "eigenpairs beyond the surface's vertices" -- "$CF" study bad5.toml --out b5 --quiet --no-figures
 expect_out "bad5.toml:4: analysis.eigenpairs: 500 eigenpairs need at least 502 surface vertices" "eigenpairs named with the line"
 ls b5/members/*.h5 2>/dev/null && { echo "FAIL: a member ran although the eigenpairs were refused"; fail=1; }
+# A last snapshot no run would reach (1e300 / dt steps, which would also overflow the step count).
+printf '[mesh.generate]\nsize = 0.3\n[snapshots]\nt = [0.01, 1e300]\n' > bad6.toml
+expect_exit 2 "a snapshot time beyond any run" -- "$CF" study bad6.toml --out b6 --quiet --no-figures
+expect_out "bad6.toml:4: snapshots.t: t = 1e+300 is" "snapshot time named with the line"
+expect_out "a member would never finish" "the reason given"
+ls b6/members/*.h5 2>/dev/null && { echo "FAIL: a member ran although the snapshots were refused"; fail=1; }
 # An empty --out is a command-line error.
 expect_exit 2 "empty --out" -- "$CF" study "$CFG" --out "" --quiet
 expect_out "--out: must not be empty" "empty --out named"
