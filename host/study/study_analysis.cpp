@@ -40,6 +40,50 @@ std::vector<double> flat(const M& x) {
   throw DataError(e.kind(), fmt::format("member {} ({}): {}", m.index, m.name(), what));
 }
 
+// One texture's grids: each member's arrays placed at its (step, a, b) cells.
+h5::StudySummaryTexture summary_texture(const StudyConfig& cfg, const std::string& tn,
+                                        const std::vector<Member>& members,
+                                        const std::vector<h5::StudyMemberRecord>& recs, size_t ns) {
+  const size_t na = cfg.grid.a.values.size(), nb = cfg.grid.b.values.size(), cells = ns * na * nb;
+  auto cell = [&](const Member& m, size_t s) {
+    return (s * na + static_cast<size_t>(m.ia)) * nb + static_cast<size_t>(m.ib);
+  };
+  std::vector<const h5::StudyMemberTexture*> tex;
+  for (size_t i = 0; i < members.size(); ++i) {
+    const auto& ts = recs[i].textures;
+    const auto it = std::find_if(ts.begin(), ts.end(), [&](const auto& t) { return t.name == tn; });
+    if (it == ts.end())
+      throw DataError(
+          "stale-member",
+          fmt::format("{}: member {} ({}) has no {} analysis; delete the file to recompute it",
+                      member_analysis_path(cfg.out_dir, members[i]).string(), members[i].index, members[i].name(), tn));
+    tex.push_back(&*it);
+  }
+  auto tgrid = [&](std::vector<double> h5::StudyMemberTexture::*field) {
+    std::vector<double> g(cells, NAN);
+    for (size_t i = 0; i < members.size(); ++i)
+      for (size_t s = 0; s < ns; ++s) g[cell(members[i], s)] = (tex[i]->*field)[s];
+    return g;
+  };
+  h5::StudySummaryTexture t;
+  t.name = tn;
+  t.corr_plain = tgrid(&h5::StudyMemberTexture::corr);
+  t.corr_area = tgrid(&h5::StudyMemberTexture::corr_area);
+  t.corr_reverse_plain = tgrid(&h5::StudyMemberTexture::corr_rev);
+  t.corr_reverse_area = tgrid(&h5::StudyMemberTexture::corr_rev_area);
+  t.flipped_area_fraction = tgrid(&h5::StudyMemberTexture::flipped_area_fraction);
+  t.degree = tgrid(&h5::StudyMemberTexture::degree);
+  t.status.assign(cells, ComparisonStatus::Other);
+  t.selection.assign(cells * 3, 0);
+  for (size_t i = 0; i < members.size(); ++i)
+    for (size_t s = 0; s < ns; ++s) {
+      const size_t c = cell(members[i], s);
+      t.status[c] = tex[i]->status[s];
+      for (size_t q = 0; q < 3; ++q) t.selection[c * 3 + q] = tex[i]->selection[s * 3 + q];
+    }
+  return t;
+}
+
 }  // namespace
 
 ComparisonStatus comparison_status(const analysis::CompareResult& r) {
@@ -190,43 +234,8 @@ h5::StudySummaryRecord gather_summary(const StudyConfig& cfg, const StudyPrepare
   S.frob_A = grid_of([](const h5::StudyMemberRecord& r) -> const std::vector<double>& { return r.frob_A; });
   S.norm_b = grid_of([](const h5::StudyMemberRecord& r) -> const std::vector<double>& { return r.norm_b; });
   S.gi = grid_of([](const h5::StudyMemberRecord& r) -> const std::vector<double>& { return r.gi; });
-  for (TextureKind tk : cfg.textures) {
-    const std::string tn = analysis::to_string(tk);
-    std::vector<const h5::StudyMemberTexture*> tex;
-    for (size_t i = 0; i < members.size(); ++i) {
-      const auto& ts = recs[i].textures;
-      const auto it = std::find_if(ts.begin(), ts.end(), [&](const auto& t) { return t.name == tn; });
-      if (it == ts.end())
-        throw DataError("stale-member",
-                        fmt::format("{}: member {} ({}) has no {} analysis; delete the file to recompute it",
-                                    member_analysis_path(cfg.out_dir, members[i]).string(), members[i].index,
-                                    members[i].name(), tn));
-      tex.push_back(&*it);
-    }
-    auto tgrid = [&](std::vector<double> h5::StudyMemberTexture::*field) {
-      std::vector<double> g(cells, NAN);
-      for (size_t i = 0; i < members.size(); ++i)
-        for (size_t s = 0; s < ns; ++s) g[cell(members[i], s)] = (tex[i]->*field)[s];
-      return g;
-    };
-    h5::StudySummaryTexture t;
-    t.name = tn;
-    t.corr_plain = tgrid(&h5::StudyMemberTexture::corr);
-    t.corr_area = tgrid(&h5::StudyMemberTexture::corr_area);
-    t.corr_reverse_plain = tgrid(&h5::StudyMemberTexture::corr_rev);
-    t.corr_reverse_area = tgrid(&h5::StudyMemberTexture::corr_rev_area);
-    t.flipped_area_fraction = tgrid(&h5::StudyMemberTexture::flipped_area_fraction);
-    t.degree = tgrid(&h5::StudyMemberTexture::degree);
-    t.status.assign(cells, ComparisonStatus::Other);
-    t.selection.assign(cells * 3, 0);
-    for (size_t i = 0; i < members.size(); ++i)
-      for (size_t s = 0; s < ns; ++s) {
-        const size_t c = cell(members[i], s);
-        t.status[c] = tex[i]->status[s];
-        for (size_t q = 0; q < 3; ++q) t.selection[c * 3 + q] = tex[i]->selection[s * 3 + q];
-      }
-    S.textures.push_back(std::move(t));
-  }
+  for (TextureKind tk : cfg.textures)
+    S.textures.push_back(summary_texture(cfg, analysis::to_string(tk), members, recs, ns));
   for (size_t i = 0; i < members.size(); ++i) S.members.emplace_back(members[i].name(), recs[i].detail);
   // Figure data: the surfaces of the corner and centre members, the reference's eigenfunctions.
   auto R = h5::File::open_read(member_result_path(cfg.out_dir, ref));
