@@ -8,6 +8,8 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <cmath>
+#include <filesystem>
 #include <memory>
 
 #include "host/analysis/analysis_h5.hpp"
@@ -15,6 +17,7 @@
 #include "host/analysis/smoothing.hpp"
 #include "host/cli/commands.hpp"
 #include "host/core/error.hpp"
+#include "host/core/output_path.hpp"
 #include "host/output/h5file.hpp"
 #include "host/output/schema.hpp"
 
@@ -25,9 +28,30 @@ struct AnalyzeArgs {
   std::string file, texture = "A1", mass = "consistent";
   std::vector<long long> steps;
   double smooth_time = -1;
+  bool smooth_time_given = false;
   int eigenpairs = 10;
   bool no_map_back = false;
 };
+
+// Why an existing /analysis/<step> group cannot be kept for this request, or "" when it can: a
+// status other than OK (a failed analysis is retried), or options other than those recorded
+// with it (texture and smoothing time, mass, eigenpairs, mapping back).
+std::string stale_analysis_reason(const h5::File& f, const std::string& g, const analysis::CompareOptions& opt,
+                                  double T, bool mapped_back) {
+  if (!f.has_attr(g, "status")) return "the earlier analysis recorded no status";
+  const std::string status = f.attr_string(g, "status");
+  if (status != "OK") return "the earlier analysis failed (" + status.substr(0, 120) + ")";
+  const std::string sm = g + "/textures/" + analysis::to_string(opt.texture) + "_smoothed";
+  if (!f.exists(sm)) return "the earlier analysis smoothed another texture";
+  if (!f.has_attr(sm, "T") || f.attr_double(sm, "T") != T) return "the earlier analysis used another smoothing time";
+  if (!f.has_attr(g + "/eigen", "mass") || f.attr_string(g + "/eigen", "mass") != analysis::to_string(opt.mass))
+    return "the earlier analysis used another mass matrix";
+  if (!f.has_attr(g + "/eigen", "n_requested") || f.attr_int(g + "/eigen", "n_requested") != opt.eigen.num_pairs)
+    return "the earlier analysis computed another number of eigenpairs";
+  if (!f.has_attr(g, "mapped_back") || (f.attr_int(g, "mapped_back") != 0) != mapped_back)
+    return "the earlier analysis was mapped back differently";
+  return "";
+}
 
 void run(const AnalyzeArgs& a) {
   using namespace cf::analysis;
@@ -44,7 +68,18 @@ void run(const AnalyzeArgs& a) {
   opt.mass = a.mass == "lumped" ? MassKind::Lumped : MassKind::Consistent;
   if (a.eigenpairs < 8) throw UsageError("--eigenpairs must be >= 8 (lambda0 + six + one)");
   opt.eigen.num_pairs = a.eigenpairs;
+  if (a.smooth_time_given && !(std::isfinite(a.smooth_time) && a.smooth_time > 0))
+    throw UsageError(
+        fmt::format("--smooth-time {}: the smoothing time must be a finite length^2 > 0 (leave the option "
+                    "out for the default 5e-4 area/4pi)",
+                    a.smooth_time));
 
+  // The file is rewritten (through a copy in its folder): a folder that refuses the copy is
+  // reported before any work, in analyze's terms. A path that is no regular file is left to the
+  // input checks of open_update.
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(a.file, ec))
+    check_output_paths({{a.file, "result file", "copy the file to a writable folder and analyse the copy"}}, {});
   h5::File f = h5::File::open_update(a.file);
   if (!h5::has_surface_group(f))
     throw DataError("h5-schema", a.file + ": no /mesh/surface group: is this a `cortexfold simulate` result?");
@@ -57,6 +92,10 @@ void run(const AnalyzeArgs& a) {
   }
   std::vector<long long> steps = a.steps;
   const auto all = h5::list_snapshots(f);
+  if (all.empty())
+    throw DataError("h5-schema", a.file +
+                                     ": the file holds no snapshots (/snapshots is empty or absent); analyse a "
+                                     "result of `cortexfold simulate`");
   if (steps.empty()) steps.assign(all.begin(), all.end());
   for (long long s : steps)
     if (!std::binary_search(all.begin(), all.end(), s))
@@ -64,14 +103,20 @@ void run(const AnalyzeArgs& a) {
   int done = 0, failed = 0;
   for (long long s : steps) {
     const std::string g = "/analysis/" + h5::snapshot_group_name(s).substr(std::string("/snapshots/").size());
-    if (f.exists(g)) {
-      fmt::print("step {}: already analysed, kept\n", s);
-      continue;
-    }
     const auto snap = h5::read_snapshot(f, s, false);
     SurfaceMesh surf{snap.surface_positions, tri, fmt::format("{} step {}", a.file, s)};
     for (Eigen::Index i = 0; i < surf.V.rows(); ++i) surf.V.row(i) = (Minv * surf.V.row(i).transpose()).transpose();
-    const real_t T = a.smooth_time >= 0 ? a.smooth_time : default_smoothing_time(surface_area(surf));
+    const real_t T = a.smooth_time_given ? a.smooth_time : default_smoothing_time(surface_area(surf));
+    if (f.exists(g)) {
+      const std::string stale = stale_analysis_reason(f, g, opt, T, !Minv.isIdentity());
+      if (stale.empty()) {
+        fmt::print("step {}: already analysed, kept\n", s);
+        continue;
+      }
+      fmt::print("step {}: {}, recomputed\n", s, stale);
+      if (H5Ldelete(f.id(), g.c_str(), H5P_DEFAULT) < 0)
+        throw IoError(fmt::format("{}: cannot remove the old group {} to recompute it", a.file, g));
+    }
     try {
       SurfaceAnalysis r = analyze_surface(surf, opt, T);
       write_surface_analysis(f, g, surf, r, opt, T);
@@ -87,6 +132,13 @@ void run(const AnalyzeArgs& a) {
       // record why and go on with the other snapshots.
       f.create_group(g);
       f.set_attr(g, "status", std::string("INPUT: ") + e.what());
+      fmt::print("step {}: not analysed: {}\n", s, e.what());
+      ++failed;
+    } catch (const NumericalError& e) {
+      // A computation of the analysis failed on this surface (e.g. the convex hull): the same,
+      // so the other snapshots' work is kept.
+      f.create_group(g);
+      f.set_attr(g, "status", std::string("NUMERICAL: ") + e.what());
       fmt::print("step {}: not analysed: {}\n", s, e.what());
       ++failed;
     }
@@ -106,12 +158,16 @@ void register_analyze(CLI::App& app) {
   sub->add_option("file", a->file, "result of `cortexfold simulate` (edited atomically)")->required();
   sub->add_option("--steps", a->steps, "only these snapshot steps")->delimiter(',');
   sub->add_option("--texture", a->texture, "texture to smooth: A1 (the paper's), A2, A1curv");
-  sub->add_option("--smooth-time", a->smooth_time, "heat smoothing time T, length^2 (default 5e-4 area/4pi)");
+  auto* smooth_opt =
+      sub->add_option("--smooth-time", a->smooth_time, "heat smoothing time T, length^2 (default 5e-4 area/4pi)");
   sub->add_option("--eigenpairs", a->eigenpairs, "Laplace-Beltrami eigenpairs (default 10)");
   sub->add_option("--mass", a->mass, "consistent (default) or lumped");
   sub->add_flag("--no-map-back", a->no_map_back,
                 "analyse the perturbed surfaces as simulated (default: map back by M_ab^-1)");
-  sub->callback([a] { run(*a); });
+  sub->callback([a, smooth_opt] {
+    a->smooth_time_given = smooth_opt->count() > 0;
+    run(*a);
+  });
 }
 
 }  // namespace cf::cli

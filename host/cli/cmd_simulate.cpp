@@ -12,6 +12,7 @@
 #include "host/cli/commands.hpp"
 #include "host/core/atomic_file.hpp"
 #include "host/core/error.hpp"
+#include "host/core/output_path.hpp"
 #include "host/io/mesh_io.hpp"
 #include "host/mesh/normalize.hpp"
 #include "host/mesh/reorder.hpp"
@@ -30,6 +31,7 @@ struct SimulateArgs {
   double checkpoint_seconds = 300;
   long long steps = -1;
   double t_end = -1;
+  bool steps_given = false, t_end_given = false;
   std::vector<long long> snapshot_steps;
   std::vector<double> snapshot_t;
   std::vector<std::string> sets;
@@ -38,9 +40,19 @@ struct SimulateArgs {
 };
 
 void run_simulate(const SimulateArgs& a) {
-  if (a.steps >= 0 && a.t_end >= 0) throw UsageError("give either --steps or --t-end, not both");
-  if (a.steps < 0 && a.t_end < 0) throw UsageError("give --steps N or --t-end T");
-  if (a.t_end >= 0 && !(std::isfinite(a.t_end) && a.t_end > 0)) throw UsageError("--t-end must be a time > 0");
+  if (a.steps_given && a.t_end_given) throw UsageError("give either --steps or --t-end, not both");
+  if (!a.steps_given && !a.t_end_given) throw UsageError("give --steps N or --t-end T");
+  if (a.steps_given && a.steps < 0)
+    throw UsageError(fmt::format("--steps {}: the number of steps must be >= 0", a.steps));
+  if (a.steps_given && a.steps > kMaxRunSteps)
+    throw UsageError(fmt::format("--steps {}: more than the {} steps a run may take", a.steps, kMaxRunSteps));
+  if (a.t_end_given && !(std::isfinite(a.t_end) && a.t_end > 0))
+    throw UsageError(fmt::format("--t-end {}: the end time must be a finite model time > 0", a.t_end));
+  for (long long s : a.snapshot_steps)
+    if (s < 0) throw UsageError(fmt::format("--snapshot-steps {}: steps must be >= 0", s));
+  for (double t : a.snapshot_t)
+    if (!(std::isfinite(t) && t >= 0))
+      throw UsageError(fmt::format("--snapshot-t {}: times must be finite and >= 0", t));
   if (a.resume && a.fresh) throw UsageError("--resume and --fresh exclude each other");
   if (a.checkpoint_every < 0) throw UsageError("--checkpoint-every must be >= 0");
   if (!(a.checkpoint_seconds >= 0)) throw UsageError("--checkpoint-seconds must be >= 0");
@@ -55,7 +67,11 @@ void run_simulate(const SimulateArgs& a) {
   for (const auto& s : a.sets) apply_config_assignment(s, spec.cfg);
   spec.out = a.out;
   spec.checkpoint = a.checkpoint.empty() ? default_checkpoint_path(a.out) : std::filesystem::path(a.checkpoint);
-  check_writable(spec.out);
+  // Every output refused up front (a device, a folder, the input mesh, the other output), before
+  // the mesh is even read.
+  std::vector<CommandPath> inputs{{a.mesh, "mesh", ""}};
+  if (!a.config.empty()) inputs.push_back({a.config, "--config", ""});
+  check_output_paths({{spec.out, "--out", ""}, {spec.checkpoint, "--checkpoint", ""}}, inputs);
   if (a.resume && !std::filesystem::exists(spec.checkpoint))
     throw UsageError("--resume: no checkpoint at " + spec.checkpoint.string() + " (give --checkpoint PATH)");
   if (!a.resume && !a.fresh && std::filesystem::exists(spec.checkpoint))
@@ -82,12 +98,19 @@ void run_simulate(const SimulateArgs& a) {
     Simulation probe(spec.mesh, std::move(surf), spec.cfg);
     spec.cfg = probe.config();  // a estimated from the reference mesh, fixed for the run
     const double dt = probe.dt();
-    spec.steps = a.steps >= 0 ? a.steps : static_cast<long long>(std::ceil(a.t_end / dt - 1e-9));
+    spec.steps = a.steps_given ? a.steps : steps_to_time(a.t_end, dt, "--t-end");
+    check_run_length(spec.steps, spec.mesh.num_tets(), dt);
     spec.snapshot_steps = a.snapshot_steps;
     for (double t : a.snapshot_t) {
-      if (!(t >= 0)) throw UsageError("--snapshot-t: times must be >= 0");
+      if (t / dt > static_cast<double>(spec.steps) + 0.5)
+        throw UsageError(fmt::format("--snapshot-t {}: after the end of the run (t = {:.6g}, {} steps of dt = {:.4g})",
+                                     t, static_cast<double>(spec.steps) * dt, spec.steps, dt));
       spec.snapshot_steps.push_back(std::llround(t / dt));
     }
+    for (long long s : a.snapshot_steps)
+      if (s > spec.steps)
+        throw UsageError(fmt::format("--snapshot-steps {}: after the last step {} of the run; drop it or run longer", s,
+                                     spec.steps));
   }
   spec.checkpoint_every = a.checkpoint_every;
   spec.checkpoint_seconds = a.checkpoint_seconds;
@@ -99,6 +122,12 @@ void run_simulate(const SimulateArgs& a) {
     fmt::print("wrote {}: {} steps in {:.1f} s{}; GI {:.4f}, inverted {}\n", spec.out.string(), r.steps_done,
                r.wall_seconds, r.resumed_at >= 0 ? fmt::format(" (resumed at step {})", r.resumed_at) : "", r.final_gi,
                r.final_inverted);
+  // The result is whole; snapshots whose diagnostics failed were warned about as they happened.
+  if (r.failed_diagnostics > 0)
+    fmt::print(stderr,
+               "cortexfold: warning: {}: {} snapshot(s) with a failed diagnostic (GI = NaN; see the snapshots' "
+               "diagnostic_status attribute)\n",
+               spec.out.string(), r.failed_diagnostics);
 }
 
 }  // namespace
@@ -108,8 +137,8 @@ void register_simulate(CLI::App& app) {
   auto* sub = app.add_subcommand("simulate", "run the growth model on a tet mesh and write an HDF5 result");
   sub->add_option("mesh", args->mesh, "input tet mesh (Netgen/Tallinen .mesh, Medit, Gmsh .msh, VTK .vtu)")->required();
   sub->add_option("--out", args->out, "output HDF5 file (written atomically at the end)")->required();
-  sub->add_option("--steps", args->steps, "number of time steps");
-  sub->add_option("--t-end", args->t_end, "run until model time T (steps = ceil(T/dt))");
+  auto* steps_opt = sub->add_option("--steps", args->steps, "number of time steps");
+  auto* t_end_opt = sub->add_option("--t-end", args->t_end, "run until model time T (steps = ceil(T/dt))");
   sub->add_option("--snapshot-steps", args->snapshot_steps, "snapshot at these steps (comma-separated)")
       ->delimiter(',');
   sub->add_option("--snapshot-t", args->snapshot_t, "snapshot at these model times (rounded to steps)")->delimiter(',');
@@ -131,10 +160,12 @@ void register_simulate(CLI::App& app) {
                   "the available memory (MemAvailable, cgroup limit). The run is refused up front when its estimate "
                   "exceeds it");
   sub->add_flag("--quiet", args->quiet, "no progress or log lines");
-  sub->callback([args] {
+  sub->callback([args, steps_opt, t_end_opt] {
+    args->steps_given = steps_opt->count() > 0;
+    args->t_end_given = t_end_opt->count() > 0;
     std::string cl = "cortexfold simulate " + args->mesh + " --out " + args->out;
-    if (args->steps >= 0) cl += " --steps " + std::to_string(args->steps);
-    if (args->t_end >= 0) cl += " --t-end " + fmt::format("{}", args->t_end);
+    if (args->steps_given) cl += " --steps " + std::to_string(args->steps);
+    if (args->t_end_given) cl += " --t-end " + fmt::format("{}", args->t_end);
     for (auto s : args->snapshot_steps) cl += " --snapshot-steps " + std::to_string(s);
     for (auto t : args->snapshot_t) cl += " --snapshot-t " + fmt::format("{}", t);
     if (args->snapshot_nodes) cl += " --snapshot-nodes";

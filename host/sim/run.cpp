@@ -10,15 +10,20 @@
 #include <csignal>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
+#include <map>
+#include <optional>
 #include <sstream>
 
 #include "host/analysis/convex_hull.hpp"
 #include "host/core/error.hpp"
+#include "host/core/output_path.hpp"
 #include "host/core/progress.hpp"
 #include "host/core/signals.hpp"
 #include "host/output/h5file.hpp"
 #include "host/output/schema.hpp"
 #include "host/sim/checkpoint.hpp"
+#include "host/sim/run_identity.hpp"
 #include "host/sim/simulation.hpp"
 
 namespace cf {
@@ -27,6 +32,18 @@ namespace fs = std::filesystem;
 Eigen::Matrix3d perturbation_matrix(double a, double b) {
   if (!(std::isfinite(a) && std::isfinite(b) && a > 0 && b > 0))
     throw UsageError(fmt::format("perturbation a = {}, b = {}: both must be finite and > 0", a, b));
+  // Each axis factor, 1/(ab) included, within [1/kMaxPerturbation, kMaxPerturbation]: beyond it
+  // the normalised mesh is stretched past anything the solver's mesh spacing and time step (set
+  // on the reference mesh) can follow, and a*b may overflow or underflow.
+  constexpr double kMaxPerturbation = 1e3;
+  const double ab = a * b, c = 1.0 / ab;
+  for (const auto& [name, v] : {std::pair<const char*, double>{"a", a}, {"b", b}, {"1/(ab)", c}})
+    if (!(std::isfinite(v) && v >= 1 / kMaxPerturbation && v <= kMaxPerturbation))
+      throw UsageError(
+          fmt::format("perturbation a = {}, b = {}: {} = {:.3g} is outside [{:g}, {:g}], the range of "
+                      "axis factors M_ab = diag(a, b, 1/(ab)) may have; give factors near 1 (the "
+                      "paper's grid is 0.9 to 1.1)",
+                      a, b, name, v, 1 / kMaxPerturbation, kMaxPerturbation));
   Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
   M(0, 0) = a;
   M(1, 1) = b;
@@ -38,11 +55,46 @@ std::vector<long long> resolve_snapshot_steps(const std::vector<long long>& requ
   std::vector<long long> s{0, steps};
   for (long long r : requested) {
     if (r < 0) throw UsageError(fmt::format("snapshot step {} is negative", r));
-    if (r <= steps) s.push_back(r);
+    if (r > steps)
+      throw UsageError(
+          fmt::format("snapshot step {} is after the last step {} of the run; drop it or run longer", r, steps));
+    s.push_back(r);
   }
   std::sort(s.begin(), s.end());
   s.erase(std::unique(s.begin(), s.end()), s.end());
   return s;
+}
+
+namespace {
+std::string cpu_time_text(double seconds) {
+  if (seconds >= 365.25 * 86400) return fmt::format("{:.3g} CPU-years", seconds / (365.25 * 86400));
+  if (seconds >= 86400) return fmt::format("{:.3g} CPU-days", seconds / 86400);
+  if (seconds >= 3600) return fmt::format("{:.3g} CPU-hours", seconds / 3600);
+  return fmt::format("{:.3g} CPU-seconds", seconds);
+}
+}  // namespace
+
+long long steps_to_time(double t_end, double dt, const std::string& what) {
+  if (!(std::isfinite(t_end) && t_end > 0))
+    throw UsageError(fmt::format("{} {}: the end time must be a finite model time > 0", what, t_end));
+  const double n = std::ceil(t_end / dt - 1e-9);
+  if (!(n <= static_cast<double>(kMaxRunSteps)))
+    throw UsageError(
+        fmt::format("{} {} with dt = {:.4g} is {:.3g} steps, more than the {} a run may take; give a "
+                    "shorter time or a larger mechanics.dt / dt_factor",
+                    what, t_end, dt, t_end / dt, kMaxRunSteps));
+  return static_cast<long long>(n);
+}
+
+void check_run_length(long long steps, index_t tets, double dt) {
+  const double work = static_cast<double>(steps) * static_cast<double>(tets);
+  if (steps <= kMaxRunSteps && work <= kMaxRunTetSteps) return;
+  throw UsageError(fmt::format(
+      "{} steps (dt = {:.4g}, to t = {:.4g}) on {} tets is {:.3g} tet-steps, about {} at {:.0e} tet-steps per "
+      "CPU-second; a run may take at most {} steps and {:.0e} tet-steps: give fewer steps, a shorter --t-end, or a "
+      "coarser mesh",
+      steps, dt, static_cast<double>(steps) * dt, tets, work, cpu_time_text(work / kTetStepsPerCpuSecond),
+      kTetStepsPerCpuSecond, kMaxRunSteps, kMaxRunTetSteps));
 }
 
 fs::path default_checkpoint_path(const fs::path& out) {
@@ -189,7 +241,17 @@ void check_run_memory(const RunMemoryEstimate& est, const MemoryLimit& limit, co
 
 namespace {
 
-h5::SnapshotRecord make_record(Simulation& sim, bool with_nodes) {
+// The test hook of the diagnostic-failure path: CORTEXFOLD_TEST_FAIL_DIAGNOSTIC=<step> makes
+// the convex hull (GI) of the snapshot at that step fail as a real hull failure would.
+bool diagnostic_fault_injected(long long step) {
+  const char* env = std::getenv("CORTEXFOLD_TEST_FAIL_DIAGNOSTIC");
+  return env && *env && std::to_string(step) == env;
+}
+
+// The per-snapshot diagnostics (area, volume, GI) never end the run: when one fails (the convex
+// hull of a nearly coplanar surface, say), the value is NaN, the reason goes to *failure, and
+// the snapshot is stored with its positions and every other number.
+h5::SnapshotRecord make_record(Simulation& sim, bool with_nodes, std::string* failure) {
   h5::SnapshotRecord r;
   r.step = sim.step_count();
   r.t = sim.time();
@@ -200,13 +262,41 @@ h5::SnapshotRecord make_record(Simulation& sim, bool with_nodes) {
   r.elastic_energy = sim.elastic_energy();
   r.inverted = sim.inverted_count();
   const SurfaceMesh s = sim.current_surface();
-  const auto shape = analysis::global_shape(s);
-  r.area = shape.area;
-  r.volume = shape.volume;
-  r.gi = shape.gyrification_index;
+  try {
+    if (diagnostic_fault_injected(r.step))
+      throw NumericalError("convex hull: failure injected by CORTEXFOLD_TEST_FAIL_DIAGNOSTIC");
+    const auto shape = analysis::global_shape(s);
+    r.area = shape.area;
+    r.volume = shape.volume;
+    r.gi = shape.gyrification_index;
+  } catch (const std::exception& e) {
+    // Area and volume need no hull: the sums of analysis::global_shape.
+    double area = 0, volume = 0;
+    for (Eigen::Index f = 0; f < s.F.rows(); ++f) {
+      const Eigen::Vector3d a = s.V.row(s.F(f, 0)), b = s.V.row(s.F(f, 1)), c = s.V.row(s.F(f, 2));
+      area += 0.5 * (b - a).cross(c - a).norm();
+      volume += a.dot(b.cross(c)) / 6.0;
+    }
+    r.area = area;
+    r.volume = volume;
+    r.gi = std::numeric_limits<double>::quiet_NaN();
+    *failure = std::string("FAILED gi: ") + e.what();
+  }
   r.surface_positions = s.V;
   if (with_nodes) r.node_positions = sim.node_positions();
   return r;
+}
+
+// A failed diagnostic of a snapshot: attribute diagnostic_status on its group (docs/hdf5-schema.md).
+constexpr const char* kDiagnosticStatusAttr = "diagnostic_status";
+
+void write_snapshots(h5::File& f, const std::vector<h5::SnapshotRecord>& snaps,
+                     const std::map<long long, std::string>& failures) {
+  for (const auto& s : snaps) {
+    h5::write_snapshot(f, s);
+    if (auto it = failures.find(s.step); it != failures.end())
+      f.set_attr(h5::snapshot_group_name(s.step), kDiagnosticStatusAttr, it->second);
+  }
 }
 
 void write_perturbation(h5::File& f, double a, double b) {
@@ -225,13 +315,36 @@ void write_perturbation(h5::File& f, double a, double b) {
 }
 
 void write_checkpoint_file(const fs::path& path, const Simulation& sim, const RunSpec& spec,
-                           const std::vector<h5::SnapshotRecord>& snaps) {
+                           const std::vector<h5::SnapshotRecord>& snaps,
+                           const std::map<long long, std::string>& failures, const RunIdentity& id) {
   auto f = h5::File::create(path);
   write_checkpoint_group(f, sim);
   write_perturbation(f, spec.perturb_a, spec.perturb_b);
   f.set_attr("/checkpoint", "total_steps", static_cast<std::int64_t>(spec.steps));
-  for (const auto& s : snaps) h5::write_snapshot(f, s);
+  write_run_identity(f, id);
+  write_snapshots(f, snaps, failures);
   f.commit();
+}
+
+// Refuses (or, with spec.restart_foreign_checkpoint, reports for a fresh start) a checkpoint
+// written by another run: its identity must equal this run's, key for key.
+bool checkpoint_belongs_to_run(const h5::File& f, const RunIdentity& id, const RunSpec& spec) {
+  const fs::path& ckpt = f.path();
+  const std::optional<RunIdentity> stored = read_run_identity(f);
+  std::string why;
+  if (!stored)
+    why = "it records no run identity (written by an older cortexfold)";
+  else if (stored->hash() != id.hash())
+    why = "it belongs to another run: " + describe_identity_difference(*stored, id, "the checkpoint", "this run");
+  if (why.empty()) return true;
+  if (spec.restart_foreign_checkpoint) {
+    spdlog::warn("{}: checkpoint {} not resumed, {}; starting over", spec.label, ckpt.string(), why);
+    return false;
+  }
+  throw UsageError(
+      fmt::format("{}: cannot resume: {}; rerun with the options and configuration of that run, or give "
+                  "--fresh to start over (the checkpoint is then replaced)",
+                  ckpt.string(), why));
 }
 
 }  // namespace
@@ -239,9 +352,14 @@ void write_checkpoint_file(const fs::path& path, const Simulation& sim, const Ru
 RunSummary run_simulation(const RunSpec& spec) {
   const auto t0 = std::chrono::steady_clock::now();
   install_stop_handlers();
-  check_writable(spec.out);
   const fs::path ckpt = spec.checkpoint.empty() ? default_checkpoint_path(spec.out) : spec.checkpoint;
-  check_writable(ckpt);
+  check_output_paths({{spec.out, "--out", ""}, {ckpt, "--checkpoint", ""}},
+                     {{spec.mesh.source.empty() ? fs::path() : fs::path(spec.mesh.source), "mesh", ""}});
+  // Temporaries of writers killed mid-write (SIGKILL during a checkpoint): never resumed from.
+  remove_stale_temporaries_in(ckpt.parent_path().empty() ? fs::path(".") : ckpt.parent_path(),
+                              ckpt.filename().string());
+  remove_stale_temporaries_in(spec.out.parent_path().empty() ? fs::path(".") : spec.out.parent_path(),
+                              spec.out.filename().string());
 
   // The member's anatomy: M_ab applied to the normalised reference nodes.
   TetMesh mesh = spec.mesh;
@@ -258,23 +376,35 @@ RunSummary run_simulation(const RunSpec& spec) {
     if (!spec.quiet) spdlog::info("{}: {}", spec.label, describe_run_memory(mem, snap_steps.size(), lim));
     check_run_memory(mem, lim, mesh.source.empty() ? spec.label : mesh.source);
   }
+  const RunIdentity identity = run_identity(spec);
   Simulation sim(mesh, surf, spec.cfg);
 
   std::vector<h5::SnapshotRecord> snaps;
+  std::map<long long, std::string> diag_failures;  // step -> diagnostic_status of failed snapshots
   RunSummary summary;
+  std::optional<h5::File> resumed;
   if (spec.resume && fs::exists(ckpt)) {
-    auto f = h5::File::open_read(ckpt);
+    resumed.emplace(h5::File::open_read(ckpt));
+    if (!checkpoint_belongs_to_run(*resumed, identity, spec)) resumed.reset();
+  }
+  if (resumed) {
+    const h5::File& f = *resumed;
     const double ca = f.attr_double("/perturbation", "a"), cb = f.attr_double("/perturbation", "b");
     if (ca != spec.perturb_a || cb != spec.perturb_b)
       throw DataError("checkpoint-mismatch", fmt::format("{}: checkpoint of perturbation a = {}, b = {}, this run has "
                                                          "a = {}, b = {}; remove the checkpoint or fix the run",
                                                          ckpt.string(), ca, cb, spec.perturb_a, spec.perturb_b));
     read_checkpoint_group(f, sim);
-    for (long long s : h5::list_snapshots(f)) snaps.push_back(h5::read_snapshot(f, s, true));
+    for (long long s : h5::list_snapshots(f)) {
+      snaps.push_back(h5::read_snapshot(f, s, true));
+      const std::string g = h5::snapshot_group_name(s);
+      if (f.has_attr(g, kDiagnosticStatusAttr)) diag_failures[s] = f.attr_string(g, kDiagnosticStatusAttr);
+    }
     summary.resumed_at = sim.step_count();
     if (!spec.quiet)
       spdlog::info("{}: resumed from {} at step {} (t = {:.6g})", spec.label, ckpt.string(), sim.step_count(),
                    sim.time());
+    resumed.reset();  // closed before the checkpoint is rewritten
   }
   if (sim.step_count() > spec.steps)
     throw DataError("checkpoint-mismatch", fmt::format("{}: checkpoint is at step {}, beyond this run's {} steps",
@@ -303,8 +433,14 @@ RunSummary run_simulation(const RunSpec& spec) {
   auto snapshot_if_due = [&] {
     const long long now = sim.step_count();
     if (std::binary_search(snap_steps.begin(), snap_steps.end(), now) && !have_snapshot(now)) {
-      snaps.push_back(make_record(sim, spec.snapshot_nodes));
+      std::string failure;
+      snaps.push_back(make_record(sim, spec.snapshot_nodes, &failure));
       const auto& r = snaps.back();
+      if (!failure.empty()) {
+        diag_failures[r.step] = failure;
+        spdlog::warn("{}: snapshot step {}: {}; the snapshot is kept with GI = NaN and the run goes on", spec.label,
+                     r.step, failure);
+      }
       if (!spec.quiet)
         spdlog::info("{}: snapshot step {} t = {:.5g}: GI {:.4f}, inverted {}, E_el {:.4g}, E_kin {:.3g}", spec.label,
                      r.step, r.t, r.gi, r.inverted, r.elastic_energy, r.kinetic_energy);
@@ -328,7 +464,7 @@ RunSummary run_simulation(const RunSpec& spec) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - last_ck).count() >= spec.checkpoint_seconds;
     const int sig = stop_requested();
     if ((by_count || by_time || sig) && sim.step_count() < spec.steps) {
-      write_checkpoint_file(ckpt, sim, spec, snaps);
+      write_checkpoint_file(ckpt, sim, spec, snaps, diag_failures, identity);
       last_ck = std::chrono::steady_clock::now();
     }
     if (sig) {
@@ -348,7 +484,8 @@ RunSummary run_simulation(const RunSpec& spec) {
   h5::write_mesh_group(f, spec.mesh, spec.norm, &surf);
   write_perturbation(f, spec.perturb_a, spec.perturb_b);
   f.set_attr("/", "total_steps", static_cast<std::int64_t>(spec.steps));
-  for (const auto& s : snaps) h5::write_snapshot(f, s);
+  write_run_identity(f, identity);
+  write_snapshots(f, snaps, diag_failures);
   f.commit();
   std::error_code ec;
   fs::remove(ckpt, ec);  // the result is whole: the checkpoint is no longer needed
@@ -357,6 +494,7 @@ RunSummary run_simulation(const RunSpec& spec) {
   summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   summary.final_gi = snaps.empty() ? 0 : snaps.back().gi;
   summary.final_inverted = snaps.empty() ? 0 : snaps.back().inverted;
+  summary.failed_diagnostics = static_cast<long long>(diag_failures.size());
   return summary;
 }
 

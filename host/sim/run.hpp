@@ -10,6 +10,8 @@
 //                every checkpoint_seconds of wall time, and on SIGINT/SIGTERM; removed when the
 //                result is committed. Resuming from it reproduces the uninterrupted run bit for
 //                bit (the solver state is (x, v, t) plus deterministic functions of the mesh).
+//                Both files carry the run's identity (root attributes run_hash, run_identity;
+//                host/sim/run_identity.hpp): a checkpoint of another run is never resumed.
 #include <Eigen/Core>
 #include <cstddef>
 #include <filesystem>
@@ -39,7 +41,11 @@ struct RunSpec {
   long long checkpoint_every = 0;    ///< steps between checkpoints (0: none by count)
   double checkpoint_seconds = 0;     ///< wall seconds between checkpoints (0: none by time)
   bool resume = true;                ///< continue from an existing checkpoint of this run
-  bool snapshot_nodes = false;       ///< also store every node position in snapshots
+  /// A checkpoint whose run identity (host/sim/run_identity.hpp) differs from this run's: false
+  /// refuses to resume it (UsageError naming the differing keys), true warns and starts over
+  /// (the study: a member's checkpoint left from before its configuration was edited).
+  bool restart_foreign_checkpoint = false;
+  bool snapshot_nodes = false;  ///< also store every node position in snapshots
   bool quiet = false;
   std::string command_line;
   std::string label = "simulate";  ///< progress-line prefix
@@ -93,11 +99,31 @@ std::string describe_run_memory(const RunMemoryEstimate& est, std::size_t num_sn
 /// message names `what` (the mesh), the estimate, the limit and how to change them.
 void check_run_memory(const RunMemoryEstimate& est, const MemoryLimit& limit, const std::string& what);
 
-/// M_ab = diag(a, b, 1/(ab)); UsageError unless a, b > 0 and finite.
+/// M_ab = diag(a, b, 1/(ab)); UsageError unless a, b > 0 and a, b, 1/(ab) are all within
+/// [1e-3, 1e3] (finite, no overflow of a*b).
 Eigen::Matrix3d perturbation_matrix(double a, double b);
 
-/// Steps with snapshots: `requested` plus 0 and `steps`, sorted, unique, within [0, steps].
+/// Steps with snapshots: `requested` plus 0 and `steps`, sorted, unique. UsageError naming the
+/// step when one is negative or after `steps` (a snapshot that would never be taken).
 std::vector<long long> resolve_snapshot_steps(const std::vector<long long>& requested, long long steps);
+
+// ---- Run length (checked before the run starts) ----
+
+/// Longest run accepted, in steps: 10^4 times the 10^5 steps of a typical run to t = 1, and far
+/// below where step counts or t = step * dt lose integer precision.
+inline constexpr long long kMaxRunSteps = 1'000'000'000;
+/// Largest work accepted, steps x tets: 10^15 tet-steps take about 1.6 CPU-years at the
+/// solver's 2e7 tet-steps per CPU-second (docs/solver.md: 8 to 20 M).
+inline constexpr double kMaxRunTetSteps = 1e15;
+inline constexpr double kTetStepsPerCpuSecond = 2e7;
+
+/// Steps to reach model time t_end: ceil(t_end/dt - 1e-9). UsageError naming `what` ("--t-end"),
+/// t_end, dt and the step count when t_end is not a finite time > 0 or the count exceeds
+/// kMaxRunSteps (never an overflowed integer).
+long long steps_to_time(double t_end, double dt, const std::string& what);
+/// UsageError with the numbers (steps, dt, model time, tets, tet-steps, CPU time) when `steps`
+/// exceeds kMaxRunSteps or steps x tets exceeds kMaxRunTetSteps.
+void check_run_length(long long steps, index_t tets, double dt);
 
 struct RunSummary {
   long long steps_done = 0;   ///< steps taken by this process (0 when resumed at the end)
@@ -105,11 +131,16 @@ struct RunSummary {
   double wall_seconds = 0;
   double final_gi = 0;
   long long final_inverted = 0;
+  long long failed_diagnostics = 0;  ///< snapshots stored with a failed diagnostic (GI = NaN)
 };
 
 /// Runs (or resumes) and writes spec.out. Throws NumericalError on blow-up (the last checkpoint
 /// is kept), Interrupted on SIGINT/SIGTERM (after writing a checkpoint), IoError/DataError on
-/// file problems. Installs the stop-signal handlers.
+/// file problems, UsageError when an output path is refused (check_output_paths) or the
+/// checkpoint belongs to another run. Installs the stop-signal handlers. Removes temporaries of
+/// dead writers of spec.out and the checkpoint first. A failed per-snapshot diagnostic (the
+/// convex hull behind GI) does not end the run: the snapshot is stored with GI = NaN and the
+/// reason in its diagnostic_status attribute, a warning is logged, and failed_diagnostics counts it.
 RunSummary run_simulation(const RunSpec& spec);
 
 /// Default checkpoint path of a result path.

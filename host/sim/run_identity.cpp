@@ -1,0 +1,135 @@
+#include "host/sim/run_identity.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+
+#include "cortexfold/version.hpp"
+#include "host/core/error.hpp"
+#include "host/sim/sim_config.hpp"
+
+namespace cf {
+
+namespace {
+
+constexpr std::uint64_t kFnvOffset = 1469598103934665603ULL, kFnvPrime = 1099511628211ULL;
+
+std::uint64_t fnv1a64(const void* data, std::size_t bytes, std::uint64_t h = kFnvOffset) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < bytes; ++i) {
+    h ^= p[i];
+    h *= kFnvPrime;
+  }
+  return h;
+}
+
+template <class Vec>
+std::string digest(const Vec& v) {
+  return fnv1a64_hex(v.data(), v.size() * sizeof(*v.data()));
+}
+
+}  // namespace
+
+std::string fnv1a64_hex(const void* data, std::size_t bytes) { return fmt::format("{:016x}", fnv1a64(data, bytes)); }
+
+std::string RunIdentity::hash() const {
+  std::uint64_t h = kFnvOffset;
+  for (const auto& [k, v] : entries) {
+    const std::string line = k + "=" + v + "\n";
+    h = fnv1a64(line.data(), line.size(), h);
+  }
+  return fmt::format("{:016x}", h);
+}
+
+std::string RunIdentity::to_json() const {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (const auto& [k, v] : entries) j[k] = v;
+  return j.dump();
+}
+
+RunIdentity RunIdentity::from_json(const std::string& json, const std::string& source) {
+  RunIdentity id;
+  nlohmann::ordered_json j;
+  try {
+    j = nlohmann::ordered_json::parse(json);
+  } catch (const nlohmann::json::exception& e) {
+    throw DataError("h5-schema", source + ": attribute run_identity is not JSON (" + e.what() + ")");
+  }
+  if (!j.is_object()) throw DataError("h5-schema", source + ": attribute run_identity is not a JSON object");
+  for (const auto& [k, v] : j.items()) {
+    if (!v.is_string())
+      throw DataError("h5-schema", source + ": attribute run_identity: the value of '" + k + "' is not a string");
+    id.entries.emplace_back(k, v.get<std::string>());
+  }
+  return id;
+}
+
+const std::string* RunIdentity::find(const std::string& key) const {
+  for (const auto& [k, v] : entries)
+    if (k == key) return &v;
+  return nullptr;
+}
+
+RunIdentity run_identity(const RunSpec& spec) {
+  RunIdentity id;
+  auto add = [&](std::string k, std::string v) { id.entries.emplace_back(std::move(k), std::move(v)); };
+  add("code.version", kVersion);
+  add("code.git_hash", kGitHash);
+  const TetMesh& m = spec.mesh;
+  add("mesh.num_nodes", std::to_string(m.num_nodes()));
+  add("mesh.num_tets", std::to_string(m.num_tets()));
+  add("mesh.nodes", fnv1a64_hex(m.nodes.data(), static_cast<std::size_t>(m.nodes.size()) * sizeof(real_t)));
+  add("mesh.tets", fnv1a64_hex(m.tets.data(), static_cast<std::size_t>(m.tets.size()) * sizeof(index_t)));
+  add("mesh.tet_domain", digest(m.tet_domain));
+  add("mesh.input_ids", digest(m.node_input_id) + "," + digest(m.tet_input_id));
+  add("mesh.normalization", fmt::format("{},{},{},{}", spec.norm.center.x(), spec.norm.center.y(),
+                                        spec.norm.center.z(), spec.norm.scale));
+  const auto cfg = nlohmann::ordered_json::parse(sim_config_to_json(spec.cfg));
+  for (const auto& [section, keys] : cfg.items())
+    for (const auto& [key, value] : keys.items()) add("config." + section + "." + key, value.dump());
+  add("perturbation.a", fmt::format("{}", spec.perturb_a));
+  add("perturbation.b", fmt::format("{}", spec.perturb_b));
+  add("run.steps", std::to_string(spec.steps));
+  add("run.snapshot_steps", fmt::format("{}", fmt::join(resolve_snapshot_steps(spec.snapshot_steps, spec.steps), ",")));
+  add("run.snapshot_nodes", spec.snapshot_nodes ? "true" : "false");
+  if (spec.cfg.solver.scatter == ScatterVariant::ThreadBuffers) add("run.threads", std::to_string(omp_get_max_threads()));
+  return id;
+}
+
+std::string describe_identity_difference(const RunIdentity& stored, const RunIdentity& current,
+                                         const std::string& stored_name, const std::string& current_name) {
+  std::vector<std::string> parts;
+  auto shown = [](const std::string& v) { return v.size() > 80 ? v.substr(0, 77) + "..." : v; };
+  for (const auto& [k, v] : stored.entries) {
+    const std::string* c = current.find(k);
+    if (!c)
+      parts.push_back(fmt::format("{} ({} in {}, absent in {})", k, shown(v), stored_name, current_name));
+    else if (*c != v)
+      parts.push_back(fmt::format("{} ({} in {}, {} in {})", k, shown(v), stored_name, shown(*c), current_name));
+  }
+  for (const auto& [k, v] : current.entries)
+    if (!stored.find(k)) parts.push_back(fmt::format("{} (absent in {}, {} in {})", k, stored_name, shown(v), current_name));
+  return fmt::format("{}", fmt::join(parts, ", "));
+}
+
+void write_run_identity(h5::File& f, const RunIdentity& id) {
+  f.set_attr("/", kRunHashAttr, id.hash());
+  f.set_attr("/", kRunIdentityAttr, id.to_json());
+}
+
+std::optional<RunIdentity> read_run_identity(const h5::File& f) {
+  if (!f.has_attr("/", kRunHashAttr)) return std::nullopt;
+  const std::string src = f.path().string();
+  if (!f.has_attr("/", kRunIdentityAttr))
+    throw DataError("h5-schema", src + ": has the attribute run_hash but not run_identity");
+  RunIdentity id = RunIdentity::from_json(f.attr_string("/", kRunIdentityAttr), src);
+  const std::string h = f.attr_string("/", kRunHashAttr);
+  if (id.hash() != h)
+    throw DataError("h5-schema", src + ": attribute run_hash " + h + " does not match its run_identity (hash " +
+                                     id.hash() + "); the file was edited");
+  return id;
+}
+
+}  // namespace cf

@@ -1,0 +1,64 @@
+#pragma once
+// The identity of a growth run: every input that affects the bits of its result, as an ordered
+// list of key/value strings, and a hash of that list. Checkpoints and results carry both (root
+// attributes `run_hash` and `run_identity`, docs/hdf5-schema.md), so a resume can refuse the
+// checkpoint of another run naming the keys that differ, and a study can tell whether a member
+// file on disk belongs to its current grid point and configuration.
+//
+// Keys (values are text; numbers in shortest round-trip form, arrays as FNV-1a-64 hex digests):
+//   code.version, code.git_hash                       the program that computes the bits
+//   mesh.num_nodes, mesh.num_tets, mesh.nodes, mesh.tets, mesh.tet_domain, mesh.input_ids,
+//   mesh.normalization                                the normalised, reordered reference mesh
+//   config.<section>.<key>, config.derived.dt         the resolved model (sim_config_to_json)
+//   perturbation.a, perturbation.b                    M_ab
+//   run.steps, run.snapshot_steps, run.snapshot_nodes what is stepped and stored
+//   run.threads                                       only for solver.scatter = thread-buffers
+//                                                     (bitwise for a fixed thread count only)
+// Not part of it: the checkpoint schedule, progress output, the command line and the verbatim
+// configuration text (provenance, not results), and the mesh file's path.
+//
+// The hash is FNV-1a 64 over "key=value\n" lines, as 16 hex digits: an identity check, not a
+// cryptographic one.
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "host/output/h5file.hpp"
+#include "host/sim/run.hpp"
+
+namespace cf {
+
+inline constexpr const char* kRunHashAttr = "run_hash";          ///< root attribute, 16 hex digits
+inline constexpr const char* kRunIdentityAttr = "run_identity";  ///< root attribute, JSON object
+
+struct RunIdentity {
+  std::vector<std::pair<std::string, std::string>> entries;  ///< ordered key -> value
+
+  std::string hash() const;
+  /// A JSON object {key: value, ...} in entry order.
+  std::string to_json() const;
+  /// Parses to_json() output; DataError naming `source` when it is not such an object.
+  static RunIdentity from_json(const std::string& json, const std::string& source);
+  /// The value of `key`, or nullptr.
+  const std::string* find(const std::string& key) const;
+};
+
+/// FNV-1a 64 of a byte range, as 16 hex digits.
+std::string fnv1a64_hex(const void* data, std::size_t bytes);
+
+/// The identity of the run `spec` describes (spec.cfg resolved, as run_simulation uses it).
+RunIdentity run_identity(const RunSpec& spec);
+
+/// "growth.alpha1 (1.829 in <stored_name>, 1.85 in <current_name>), run.steps (...)" for every key
+/// that differs or is missing on either side; empty when the entries are equal.
+std::string describe_identity_difference(const RunIdentity& stored, const RunIdentity& current,
+                                         const std::string& stored_name, const std::string& current_name);
+
+/// Root attributes run_hash and run_identity on an open, writable file.
+void write_run_identity(h5::File& f, const RunIdentity& id);
+/// The stored identity, or nullopt when the file has no run_hash attribute (written before
+/// cortexfold recorded it). DataError when run_identity is malformed.
+std::optional<RunIdentity> read_run_identity(const h5::File& f);
+
+}  // namespace cf
