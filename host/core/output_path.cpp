@@ -14,9 +14,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string remedy_of(const CommandPath& p) {
-  return p.remedy.empty() ? "choose another " + p.role : p.remedy;
-}
+std::string remedy_of(const CommandPath& p) { return p.remedy.empty() ? "choose another " + p.role : p.remedy; }
 
 std::string named(const CommandPath& p) { return p.role + " " + p.path.string(); }
 
@@ -66,16 +64,14 @@ void check_output_paths(const std::vector<CommandPath>& outputs, const std::vect
     std::error_code ec;
     const fs::file_status st = fs::status(o.path, ec);
     if (!ec && fs::exists(st) && st.type() != fs::file_type::regular)
-      throw UsageError(named(o) + " is " + kind_of(st.type()) +
-                       ", not a file cortexfold may replace; " + remedy_of(o));
+      throw UsageError(named(o) + " is " + kind_of(st.type()) + ", not a file cortexfold may replace; " + remedy_of(o));
     for (const CommandPath& in : inputs)
       if (!in.path.empty() && same_file(o.path, in.path))
-        throw UsageError(named(o) + " is the input " + named(in) +
-                         ": writing it would destroy the input; " + remedy_of(o));
+        throw UsageError(named(o) + " is the input " + named(in) + ": writing it would destroy the input; " +
+                         remedy_of(o));
     for (size_t j = 0; j < i; ++j)
       if (same_file(o.path, outputs[j].path))
-        throw UsageError(named(o) + " is also " + named(outputs[j]) +
-                         ": one file cannot hold both; " + remedy_of(o));
+        throw UsageError(named(o) + " is also " + named(outputs[j]) + ": one file cannot hold both; " + remedy_of(o));
     fs::path dir = o.path.parent_path();
     if (dir.empty()) dir = ".";
     if (!fs::is_directory(dir, ec)) {

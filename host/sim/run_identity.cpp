@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <cstdint>
+#include <cstring>
 #include <nlohmann/json.hpp>
 
 #include "cortexfold/version.hpp"
@@ -25,6 +26,23 @@ std::uint64_t fnv1a64(const void* data, std::size_t bytes, std::uint64_t h = kFn
   return h;
 }
 
+// Arrays (meshes of 10^6-10^7 elements, hashed once per member check): FNV-1a over 64-bit words
+// (native byte order), the tail bytewise, then the length.
+std::uint64_t fnv1a64_words(const void* data, std::size_t bytes) {
+  std::uint64_t h = kFnvOffset;
+  const auto* p = static_cast<const unsigned char*>(data);
+  std::size_t i = 0;
+  for (; i + 8 <= bytes; i += 8) {
+    std::uint64_t w;
+    std::memcpy(&w, p + i, 8);
+    h ^= w;
+    h *= kFnvPrime;
+  }
+  h = fnv1a64(p + i, bytes - i, h);
+  const std::uint64_t n = bytes;
+  return fnv1a64(&n, sizeof n, h);
+}
+
 template <class Vec>
 std::string digest(const Vec& v) {
   return fnv1a64_hex(v.data(), v.size() * sizeof(*v.data()));
@@ -32,7 +50,9 @@ std::string digest(const Vec& v) {
 
 }  // namespace
 
-std::string fnv1a64_hex(const void* data, std::size_t bytes) { return fmt::format("{:016x}", fnv1a64(data, bytes)); }
+std::string fnv1a64_hex(const void* data, std::size_t bytes) {
+  return fmt::format("{:016x}", fnv1a64_words(data, bytes));
+}
 
 std::string RunIdentity::hash() const {
   std::uint64_t h = kFnvOffset;
@@ -73,28 +93,33 @@ const std::string* RunIdentity::find(const std::string& key) const {
 }
 
 RunIdentity run_identity(const RunSpec& spec) {
+  return run_identity(spec.mesh, spec.norm, spec.cfg, spec.perturb_a, spec.perturb_b, spec.steps, spec.snapshot_steps,
+                      spec.snapshot_nodes);
+}
+
+RunIdentity run_identity(const TetMesh& m, const Normalization& norm, const SimConfig& sim, double perturb_a,
+                         double perturb_b, long long steps, const std::vector<long long>& snapshot_steps,
+                         bool snapshot_nodes) {
   RunIdentity id;
   auto add = [&](std::string k, std::string v) { id.entries.emplace_back(std::move(k), std::move(v)); };
   add("code.version", kVersion);
   add("code.git_hash", kGitHash);
-  const TetMesh& m = spec.mesh;
   add("mesh.num_nodes", std::to_string(m.num_nodes()));
   add("mesh.num_tets", std::to_string(m.num_tets()));
   add("mesh.nodes", fnv1a64_hex(m.nodes.data(), static_cast<std::size_t>(m.nodes.size()) * sizeof(real_t)));
   add("mesh.tets", fnv1a64_hex(m.tets.data(), static_cast<std::size_t>(m.tets.size()) * sizeof(index_t)));
   add("mesh.tet_domain", digest(m.tet_domain));
   add("mesh.input_ids", digest(m.node_input_id) + "," + digest(m.tet_input_id));
-  add("mesh.normalization", fmt::format("{},{},{},{}", spec.norm.center.x(), spec.norm.center.y(),
-                                        spec.norm.center.z(), spec.norm.scale));
-  const auto cfg = nlohmann::ordered_json::parse(sim_config_to_json(spec.cfg));
+  add("mesh.normalization", fmt::format("{},{},{},{}", norm.center.x(), norm.center.y(), norm.center.z(), norm.scale));
+  const auto cfg = nlohmann::ordered_json::parse(sim_config_to_json(sim));
   for (const auto& [section, keys] : cfg.items())
     for (const auto& [key, value] : keys.items()) add("config." + section + "." + key, value.dump());
-  add("perturbation.a", fmt::format("{}", spec.perturb_a));
-  add("perturbation.b", fmt::format("{}", spec.perturb_b));
-  add("run.steps", std::to_string(spec.steps));
-  add("run.snapshot_steps", fmt::format("{}", fmt::join(resolve_snapshot_steps(spec.snapshot_steps, spec.steps), ",")));
-  add("run.snapshot_nodes", spec.snapshot_nodes ? "true" : "false");
-  if (spec.cfg.solver.scatter == ScatterVariant::ThreadBuffers) add("run.threads", std::to_string(omp_get_max_threads()));
+  add("perturbation.a", fmt::format("{}", perturb_a));
+  add("perturbation.b", fmt::format("{}", perturb_b));
+  add("run.steps", std::to_string(steps));
+  add("run.snapshot_steps", fmt::format("{}", fmt::join(resolve_snapshot_steps(snapshot_steps, steps), ",")));
+  add("run.snapshot_nodes", snapshot_nodes ? "true" : "false");
+  if (sim.solver.scatter == ScatterVariant::ThreadBuffers) add("run.threads", std::to_string(omp_get_max_threads()));
   return id;
 }
 
@@ -110,7 +135,8 @@ std::string describe_identity_difference(const RunIdentity& stored, const RunIde
       parts.push_back(fmt::format("{} ({} in {}, {} in {})", k, shown(v), stored_name, shown(*c), current_name));
   }
   for (const auto& [k, v] : current.entries)
-    if (!stored.find(k)) parts.push_back(fmt::format("{} (absent in {}, {} in {})", k, stored_name, shown(v), current_name));
+    if (!stored.find(k))
+      parts.push_back(fmt::format("{} (absent in {}, {} in {})", k, stored_name, shown(v), current_name));
   return fmt::format("{}", fmt::join(parts, ", "));
 }
 

@@ -5,7 +5,7 @@
 // checkpoint of another run naming the keys that differ, and a study can tell whether a member
 // file on disk belongs to its current grid point and configuration.
 //
-// Keys (values are text; numbers in shortest round-trip form, arrays as FNV-1a-64 hex digests):
+// Keys (values are text; numbers in shortest round-trip form, arrays as fnv1a64_hex digests):
 //   code.version, code.git_hash                       the program that computes the bits
 //   mesh.num_nodes, mesh.num_tets, mesh.nodes, mesh.tets, mesh.tet_domain, mesh.input_ids,
 //   mesh.normalization                                the normalised, reordered reference mesh
@@ -44,11 +44,16 @@ struct RunIdentity {
   const std::string* find(const std::string& key) const;
 };
 
-/// FNV-1a 64 of a byte range, as 16 hex digits.
+/// Digest of a byte range (FNV-1a 64 over 64-bit words, the tail bytes, then the length), as 16
+/// hex digits.
 std::string fnv1a64_hex(const void* data, std::size_t bytes);
 
 /// The identity of the run `spec` describes (spec.cfg resolved, as run_simulation uses it).
 RunIdentity run_identity(const RunSpec& spec);
+/// The same from the parts of a RunSpec (the study: without copying its reference mesh).
+RunIdentity run_identity(const TetMesh& mesh, const Normalization& norm, const SimConfig& cfg, double perturb_a,
+                         double perturb_b, long long steps, const std::vector<long long>& snapshot_steps,
+                         bool snapshot_nodes);
 
 /// "growth.alpha1 (1.829 in <stored_name>, 1.85 in <current_name>), run.steps (...)" for every key
 /// that differs or is missing on either side; empty when the entries are equal.

@@ -31,6 +31,7 @@
 #include "host/sim/run.hpp"
 #include "host/sim/simulation.hpp"
 #include "host/study/local_jobs.hpp"
+#include "host/study/member_identity.hpp"
 #include "host/study/slurm.hpp"
 
 namespace cf {
@@ -188,16 +189,6 @@ fs::path member_analysis(const StudyConfig& c, const Member& m) {
   return c.out_dir / "members" / (m.name() + ".analysis.h5");
 }
 
-bool is_complete(const fs::path& p) {
-  if (!fs::exists(p)) return false;
-  try {
-    h5::File::open_read(p);
-    return true;
-  } catch (const Error&) {
-    return false;
-  }
-}
-
 // An exclusive lock on <member>.h5.lock for as long as this process runs the member: a rerun
 // started while a killed study's member processes are still writing their final checkpoints
 // (or two Slurm tasks given the same index) waits instead of running the member twice. flock
@@ -227,10 +218,12 @@ class MemberLock {
 void run_member(const StudyConfig& cfg, const Prepared& p, const Member& m, const StudyOptions& opt) {
   const fs::path out = member_result(cfg, m);
   const MemberLock lock(fs::path(out.string() + ".lock"), fmt::format("member {} {}", m.index, m.name()), opt.quiet);
-  if (is_complete(out)) {
+  std::string why;
+  if (member_matches(out, member_run_hash(p, m), &why)) {
     if (!opt.quiet) spdlog::info("study: member {} ({}) is complete, skipped", m.index, m.name());
     return;
   }
+  if (!why.empty()) spdlog::warn("study: member {} ({}): {}; recomputed", m.index, m.name(), why);
   RunSpec spec;
   spec.mesh = p.mesh;
   spec.norm = p.norm;
@@ -244,6 +237,7 @@ void run_member(const StudyConfig& cfg, const Prepared& p, const Member& m, cons
   spec.checkpoint_every = cfg.checkpoint_every;
   spec.checkpoint_seconds = cfg.checkpoint_seconds;
   spec.resume = true;
+  spec.restart_foreign_checkpoint = true;
   spec.quiet = opt.quiet;
   spec.label = fmt::format("member {} {}", m.index, m.name());
   spec.command_line = fmt::format("cortexfold study {} --member {}", opt.config_path, m.index);
@@ -275,7 +269,9 @@ void write_vec(h5::File& f, const std::string& path, const std::vector<double>& 
 void analyse_member(const StudyConfig& cfg, const Prepared& p, const Member& m, const Member& ref,
                     bool last_member_render, bool ref_render) {
   const fs::path out = member_analysis(cfg, m);
-  if (is_complete(out)) return;
+  const std::string mhash = member_run_hash(p, m), rhash = member_run_hash(p, ref);
+  const std::string ahash = member_analysis_hash(mhash, rhash, cfg.toml_text, last_member_render, ref_render);
+  if (member_matches(out, ahash)) return;
   auto R = h5::File::open_read(member_result(cfg, ref));
   auto F = h5::File::open_read(member_result(cfg, m));
   const MatX3i tri = h5::read_surface_group(R).triangles_local;
@@ -377,6 +373,7 @@ void analyse_member(const StudyConfig& cfg, const Prepared& p, const Member& m, 
   A.write_string("/detail_json", a.detail.dump());
   A.set_attr("/", "a", m.a);
   A.set_attr("/", "b", m.b);
+  write_member_analysis_identity(A, ahash, mhash, rhash);
   A.commit();
 }
 
@@ -388,6 +385,9 @@ fs::path write_summary(const StudyConfig& cfg, const Prepared& p, const std::vec
   h5::write_provenance(S, "cortexfold study " + cfg.source, omp_get_max_threads());
   h5::write_config(S, cfg.toml_text, sim_config_to_json(p.sim));
   S.set_attr("/", "study", cfg.name);
+  write_summary_member_hashes(
+      S, members, [&](const Member& m) { return member_result(cfg, m); },
+      [&](const Member& m) { return member_analysis(cfg, m); });
   S.write("/grid/a", cfg.grid.a.values, {na});
   S.write("/grid/b", cfg.grid.b.values, {nb});
   std::vector<std::int64_t> st(p.snapshot_steps.begin(), p.snapshot_steps.end());
@@ -668,7 +668,7 @@ fs::path run_study(const StudyConfig& cfg, const StudyOptions& opt) {
     MemberProcessSpec jobs;
     std::vector<const Member*> pending;
     for (const Member& m : members)
-      if (!is_complete(member_result(cfg, m))) pending.push_back(&m);
+      if (!member_matches(member_result(cfg, m), member_run_hash(p, m))) pending.push_back(&m);
     resolve_jobs(cfg, opt, p, static_cast<int>(pending.size()), jobs);
     if (jobs.jobs > 1) {
       done = static_cast<long long>(members.size() - pending.size());
@@ -692,7 +692,7 @@ fs::path run_study(const StudyConfig& cfg, const StudyOptions& opt) {
     if (opt.mpi_rank != 0) return {};
   }
   for (const Member& m : members) {
-    if (!is_complete(member_result(cfg, m)))
+    if (!member_matches(member_result(cfg, m), member_run_hash(p, m)))
       throw DataError("incomplete-study", fmt::format("{}: member {} ({}) has no complete result; run its simulation "
                                                       "(cortexfold study CONFIG --member {}) before --merge",
                                                       member_result(cfg, m).string(), m.index, m.name(), m.index));

@@ -1,0 +1,68 @@
+#pragma once
+// Which member files on a study's folder belong to the study as configured now. A member result
+// carries the run hash of its simulation (host/sim/run_identity.hpp); a member analysis carries
+// an analysis hash made of its member's and the reference's run hashes, the study's [analysis]
+// section and its render roles. A file whose hash differs (the config was edited, the file was
+// copied from another grid point or another study) is not reused: the member is recomputed.
+// The summary records the hashes it was built from (root attributes member_run_hashes and
+// member_analysis_hashes: JSON objects member name -> hash).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "host/mesh/normalize.hpp"
+#include "host/mesh/tet_mesh.hpp"
+#include "host/output/h5file.hpp"
+#include "host/sim/run_identity.hpp"
+#include "host/sim/simulation.hpp"
+#include "host/study/grid.hpp"
+
+namespace cf {
+
+/// True when `file` is a complete cortexfold HDF5 file whose root attribute run_hash equals
+/// `expected_hash`. False when it is missing, incomplete, unreadable or of another run; then
+/// *why (when given) says which: empty when the file does not exist, else the reason (naming the
+/// differing identity keys when the file records them and `expected` is given).
+bool member_matches(const std::filesystem::path& file, const std::string& expected_hash, std::string* why = nullptr,
+                    const RunIdentity* expected = nullptr);
+
+/// The identity of member (a, b) of a study prepared as (mesh, norm, sim, steps, snapshot_steps):
+/// run_identity of the RunSpec the study's run_member builds (snapshot_nodes off).
+RunIdentity member_run_identity(const TetMesh& mesh, const Normalization& norm, const SimConfig& sim, const Member& m,
+                                long long steps, const std::vector<long long>& snapshot_steps);
+/// For the study's Prepared (fields mesh, norm, sim, steps, snapshot_steps).
+template <class Prepared>
+RunIdentity member_run_identity(const Prepared& p, const Member& m) {
+  return member_run_identity(p.mesh, p.norm, p.sim, m, p.steps, p.snapshot_steps);
+}
+template <class Prepared>
+std::string member_run_hash(const Prepared& p, const Member& m) {
+  return member_run_identity(p, m).hash();
+}
+
+/// The hash a member analysis must carry: its inputs' run hashes, the [analysis] table of the
+/// study's TOML text (canonical form) and whether it holds the renders.
+std::string member_analysis_hash(const std::string& member_hash, const std::string& reference_hash,
+                                 const std::string& study_toml, bool member_render, bool reference_render);
+/// Root attributes of a member analysis: run_hash (the analysis hash), member_run_hash,
+/// reference_run_hash.
+void write_member_analysis_identity(h5::File& f, const std::string& analysis_hash, const std::string& member_hash,
+                                    const std::string& reference_hash);
+
+/// Root attributes member_run_hashes and member_analysis_hashes of the summary, read from the
+/// files it was built from.
+void write_summary_member_hashes(h5::File& summary, const std::vector<Member>& members,
+                                 const std::vector<std::filesystem::path>& results,
+                                 const std::vector<std::filesystem::path>& analyses);
+template <class ResultPath, class AnalysisPath>
+void write_summary_member_hashes(h5::File& summary, const std::vector<Member>& members, ResultPath result_of,
+                                 AnalysisPath analysis_of) {
+  std::vector<std::filesystem::path> r, a;
+  for (const Member& m : members) {
+    r.push_back(result_of(m));
+    a.push_back(analysis_of(m));
+  }
+  write_summary_member_hashes(summary, members, r, a);
+}
+
+}  // namespace cf
