@@ -21,7 +21,8 @@ bool member_matches(const fs::path& file, const std::string& expected_hash, std:
   if (!fs::exists(file, ec)) return no("");
   try {
     const h5::File f = h5::File::open_read(file);
-    if (!f.has_attr("/", kRunHashAttr)) return no(file.string() + " records no run hash (written by an older cortexfold)");
+    if (!f.has_attr("/", kRunHashAttr))
+      return no(file.string() + " records no run hash (written by an older cortexfold)");
     const std::string h = f.attr_string("/", kRunHashAttr);
     if (h == expected_hash) return true;
     std::string detail;
@@ -34,8 +35,8 @@ bool member_matches(const fs::path& file, const std::string& expected_hash, std:
         detail.clear();
       }
     }
-    return no(fmt::format("{} belongs to another run (run hash {}, this study's {}){}", file.string(), h,
-                          expected_hash, detail));
+    return no(fmt::format("{} belongs to another run (run hash {}, this study's {}){}", file.string(), h, expected_hash,
+                          detail));
   } catch (const Error& e) {
     return no(file.string() + " is not a complete result (" + e.what() + ")");
   }

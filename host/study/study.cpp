@@ -219,7 +219,8 @@ void run_member(const StudyConfig& cfg, const Prepared& p, const Member& m, cons
   const fs::path out = member_result(cfg, m);
   const MemberLock lock(fs::path(out.string() + ".lock"), fmt::format("member {} {}", m.index, m.name()), opt.quiet);
   std::string why;
-  if (member_matches(out, member_run_hash(p, m), &why)) {
+  const RunIdentity id = member_run_identity(p, m);
+  if (member_matches(out, id.hash(), &why, &id)) {
     if (!opt.quiet) spdlog::info("study: member {} ({}) is complete, skipped", m.index, m.name());
     return;
   }
