@@ -78,8 +78,13 @@ void run(const AnalyzeArgs& a) {
   // reported before any work, in analyze's terms. A path that is no regular file is left to the
   // input checks of open_update.
   std::error_code ec;
-  if (std::filesystem::is_regular_file(a.file, ec))
+  if (std::filesystem::is_regular_file(a.file, ec)) {
     check_output_paths({{a.file, "result file", "copy the file to a writable folder and analyse the copy"}}, {});
+    // Copies left by an analyze killed mid-way (host/core/atomic_file.hpp) are never reused.
+    const std::filesystem::path p(a.file);
+    remove_stale_temporaries_in(p.parent_path().empty() ? std::filesystem::path(".") : p.parent_path(),
+                                p.filename().string());
+  }
   h5::File f = h5::File::open_update(a.file);
   if (!h5::has_surface_group(f))
     throw DataError("h5-schema", a.file + ": no /mesh/surface group: is this a `cortexfold simulate` result?");
@@ -100,7 +105,7 @@ void run(const AnalyzeArgs& a) {
   for (long long s : steps)
     if (!std::binary_search(all.begin(), all.end(), s))
       throw UsageError(fmt::format("--steps: {} has no snapshot at step {}", a.file, s));
-  int done = 0, failed = 0;
+  int done = 0, failed = 0, kept = 0;
   for (long long s : steps) {
     const std::string g = "/analysis/" + h5::snapshot_group_name(s).substr(std::string("/snapshots/").size());
     const auto snap = h5::read_snapshot(f, s, false);
@@ -111,6 +116,7 @@ void run(const AnalyzeArgs& a) {
       const std::string stale = stale_analysis_reason(f, g, opt, T, !Minv.isIdentity());
       if (stale.empty()) {
         fmt::print("step {}: already analysed, kept\n", s);
+        ++kept;
         continue;
       }
       fmt::print("step {}: {}, recomputed\n", s, stale);
@@ -144,7 +150,8 @@ void run(const AnalyzeArgs& a) {
     }
   }
   f.commit();
-  fmt::print("{}: {} snapshots analysed OK, {} with a non-OK status\n", a.file, done, failed);
+  fmt::print("{}: {} snapshots analysed OK, {} kept from earlier, {} with a non-OK status\n", a.file, done, kept,
+             failed);
   if (failed > 0)
     throw DataError("analysis-status", a.file + ": " + std::to_string(failed) +
                                            " snapshot(s) with a non-OK status (see /analysis/<step> status)");
