@@ -19,6 +19,8 @@ namespace {
 RunSpec base_spec() {
   RunSpec s;
   s.mesh = test::kuhn_cube(2);
+  s.mesh.tet_domain.assign(static_cast<size_t>(s.mesh.num_tets()), 0);
+  s.mesh.reset_input_ids();
   s.norm = normalize_mesh(s.mesh);
   s.cfg.solver.a = 0.25;
   s.perturb_a = 1.04;
@@ -65,8 +67,9 @@ TEST(RunIdentity, EveryInputThatChangesTheBitsIsNamed) {
   EXPECT_EQ(difference([](RunSpec& s) { s.snapshot_nodes = true; }), "run.snapshot_nodes (false in old, true in new)");
   EXPECT_NE(difference([](RunSpec& s) { s.cfg.solver.dt = 1e-4; }).find("config.derived.dt"), std::string::npos);
   // one node moved by one ulp, one tet's domain, the node order
-  EXPECT_EQ(difference([](RunSpec& s) { s.mesh.nodes(3, 1) = std::nextafter(s.mesh.nodes(3, 1), 2.0); })
-                .rfind("mesh.nodes (", 0),
+  EXPECT_EQ(difference([](RunSpec& s) {
+              s.mesh.nodes(3, 1) = std::nextafter(s.mesh.nodes(3, 1), 2.0);
+            }).rfind("mesh.nodes (", 0),
             0u);
   EXPECT_EQ(difference([](RunSpec& s) { s.mesh.tet_domain[0] = 1; }).rfind("mesh.tet_domain (", 0), 0u);
   EXPECT_NE(difference([](RunSpec& s) { std::swap(s.mesh.tets(0, 0), s.mesh.tets(0, 1)); }).find("mesh.tets"),
