@@ -59,7 +59,7 @@ expect_exit 2 "--out the input mesh" -- "${SIM[@]}" --out ell.mesh --steps 10
 expect_out "is the input mesh" "input collision named"
 expect_exit 2 "--out the input mesh by another name" -- "${SIM[@]}" --out ./sub/../ell.mesh --steps 10
 ln -s ell.mesh mesh_link
-expect_exit 2 "--out a hard/soft link of the input" -- "${SIM[@]}" --out mesh_link --steps 10
+expect_exit 2 "--out a symbolic link to the input" -- "${SIM[@]}" --out mesh_link --steps 10
 cmp -s ell.mesh mesh_before && pass_count=$((pass_count + 1)) || { echo "FAIL: the input mesh changed"; fail=1; }
 printf '[growth]\nalpha1 = 1.8\n' > run.toml
 expect_exit 2 "--out the --config file" -- "${SIM[@]}" --out run.toml --config run.toml --steps 10
