@@ -8,6 +8,8 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <cmath>
+#include <filesystem>
 #include <memory>
 
 #include "host/analysis/analysis_h5.hpp"
@@ -15,6 +17,7 @@
 #include "host/analysis/smoothing.hpp"
 #include "host/cli/commands.hpp"
 #include "host/core/error.hpp"
+#include "host/core/output_path.hpp"
 #include "host/output/h5file.hpp"
 #include "host/output/schema.hpp"
 #include "host/output/surface_analysis.hpp"
@@ -27,6 +30,7 @@ struct AnalyzeArgs {
                     mass = cf::analysis::to_string(cf::analysis::kDefaultMass);
   std::vector<long long> steps;
   double smooth_time = -1;
+  bool smooth_time_given = false;
   int eigenpairs = 10;
   bool no_map_back = false;
 };
@@ -38,7 +42,23 @@ void run(const AnalyzeArgs& a) {
   opt.mass = parse_mass(a.mass, "--mass");
   if (a.eigenpairs < 8) throw UsageError("--eigenpairs must be >= 8 (lambda0 + six + one)");
   opt.eigen.num_pairs = a.eigenpairs;
+  if (a.smooth_time_given && !(std::isfinite(a.smooth_time) && a.smooth_time > 0))
+    throw UsageError(
+        fmt::format("--smooth-time {}: the smoothing time must be a finite length^2 > 0 (leave the option "
+                    "out for the default 5e-4 area/4pi)",
+                    a.smooth_time));
 
+  // The file is rewritten (through a copy in its folder): a folder that refuses the copy is
+  // reported before any work, in analyze's terms. A path that is no regular file is left to the
+  // input checks of open_update.
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(a.file, ec)) {
+    check_output_paths({{a.file, "result file", "copy the file to a writable folder and analyse the copy"}}, {});
+    // Copies left by an analyze killed mid-way (host/core/atomic_file.hpp) are never reused.
+    const std::filesystem::path p(a.file);
+    remove_stale_temporaries_in(p.parent_path().empty() ? std::filesystem::path(".") : p.parent_path(),
+                                p.filename().string());
+  }
   h5::File f = h5::File::open_update(a.file);
   if (!h5::has_surface_group(f))
     throw DataError("h5-schema", a.file + ": no /mesh/surface group: is this a `cortexfold simulate` result?");
@@ -47,26 +67,39 @@ void run(const AnalyzeArgs& a) {
   if (!a.no_map_back && h5::has_perturbation(f)) Minv = h5::read_perturbation(f).M_inv;
   std::vector<long long> steps = a.steps;
   const auto all = h5::list_snapshots(f);
+  if (all.empty())
+    throw DataError("h5-schema", a.file +
+                                     ": the file holds no snapshots (/snapshots is empty or absent); analyse a "
+                                     "result of `cortexfold simulate`");
   if (steps.empty()) steps.assign(all.begin(), all.end());
   for (long long s : steps)
     if (!std::binary_search(all.begin(), all.end(), s))
       throw UsageError(fmt::format("--steps: {} has no snapshot at step {}", a.file, s));
-  int done = 0, failed = 0;
+  int done = 0, failed = 0, kept = 0;
   for (long long s : steps) {
-    if (h5::has_snapshot_analysis(f, s)) {
-      fmt::print("step {}: already analysed, kept\n", s);
-      continue;
-    }
+    const bool mapped_back = !Minv.isIdentity();
     const auto snap = h5::read_snapshot(f, s, false);
     SurfaceMesh surf{snap.surface_positions, tri, fmt::format("{} step {}", a.file, s)};
     for (Eigen::Index i = 0; i < surf.V.rows(); ++i) surf.V.row(i) = (Minv * surf.V.row(i).transpose()).transpose();
-    const real_t T = a.smooth_time >= 0 ? a.smooth_time : default_smoothing_time(surface_area(surf));
+    const real_t T = a.smooth_time_given ? a.smooth_time : default_smoothing_time(surface_area(surf));
+    if (h5::has_snapshot_analysis(f, s)) {
+      const std::string stale =
+          h5::stale_snapshot_analysis_reason(f, s, analysis::to_string(opt.texture), T,
+                                             analysis::to_string(opt.mass), opt.eigen.num_pairs, mapped_back);
+      if (stale.empty()) {
+        fmt::print("step {}: already analysed, kept\n", s);
+        ++kept;
+        continue;
+      }
+      fmt::print("step {}: {}, recomputed\n", s, stale);
+      h5::remove_snapshot_analysis(f, s);
+    }
     try {
       SurfaceAnalysis r = analyze_surface(surf, opt, T);
       h5::SnapshotAnalysisRecord rec;
       rec.step = s;
       rec.analysis = surface_analysis_record(surf, r, opt, T);
-      rec.mapped_back = !Minv.isIdentity();
+      rec.mapped_back = mapped_back;
       h5::write_snapshot_analysis(f, rec);
       fmt::print(
           "step {} (t = {:.4g}): status {}, selection (u{}, u{}, u{}), map flipped {}, degree {:.3f}, GI {:.4f}\n", s,
@@ -83,10 +116,21 @@ void run(const AnalyzeArgs& a) {
       h5::write_snapshot_analysis(f, rec);
       fmt::print("step {}: not analysed: {}\n", s, e.what());
       ++failed;
+    } catch (const NumericalError& e) {
+      // A computation of the analysis failed on this surface (e.g. the convex hull): the same,
+      // so the other snapshots' work is kept.
+      h5::SnapshotAnalysisRecord rec;
+      rec.step = s;
+      rec.refused = e.what();
+      rec.refusal_kind = h5::RefusalKind::Numerical;
+      h5::write_snapshot_analysis(f, rec);
+      fmt::print("step {}: not analysed: {}\n", s, e.what());
+      ++failed;
     }
   }
   f.commit();
-  fmt::print("{}: {} snapshots analysed OK, {} with a non-OK status\n", a.file, done, failed);
+  fmt::print("{}: {} snapshots analysed OK, {} kept from earlier, {} with a non-OK status\n", a.file, done, kept,
+             failed);
   if (failed > 0)
     throw DataError("analysis-status", a.file + ": " + std::to_string(failed) +
                                            " snapshot(s) with a non-OK status (see /analysis/<step> status)");
@@ -100,13 +144,17 @@ void register_analyze(CLI::App& app) {
   sub->add_option("file", a->file, "result of `cortexfold simulate` (edited atomically)")->required();
   sub->add_option("--steps", a->steps, "only these snapshot steps")->delimiter(',');
   sub->add_option("--texture", a->texture, "texture to smooth: " + cf::analysis::texture_help())->capture_default_str();
-  sub->add_option("--smooth-time", a->smooth_time, "heat smoothing time T, length^2 (default 5e-4 area/4pi)");
+  auto* smooth_opt =
+      sub->add_option("--smooth-time", a->smooth_time, "heat smoothing time T, length^2 (default 5e-4 area/4pi)");
   sub->add_option("--eigenpairs", a->eigenpairs, "Laplace-Beltrami eigenpairs (default 10)");
   sub->add_option("--mass", a->mass, "mass matrix of smoothing and eigenproblem: " + cf::analysis::mass_names())
       ->capture_default_str();
   sub->add_flag("--no-map-back", a->no_map_back,
                 "analyse the perturbed surfaces as simulated (default: map back by M_ab^-1)");
-  sub->callback([a] { run(*a); });
+  sub->callback([a, smooth_opt] {
+    a->smooth_time_given = smooth_opt->count() > 0;
+    run(*a);
+  });
 }
 
 }  // namespace cf::cli

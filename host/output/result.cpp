@@ -28,4 +28,14 @@ ResultRecord read_result(const File& f, bool with_nodes) {
   return r;
 }
 
+void write_diagnostic_status(File& f, std::int64_t step, const std::string& status) {
+  f.set_attr(snapshot_group_name(step), "diagnostic_status", status);
+}
+
+std::optional<std::string> read_diagnostic_status(const File& f, std::int64_t step) {
+  const std::string g = snapshot_group_name(step);
+  if (!f.has_attr(g, "diagnostic_status")) return std::nullopt;
+  return f.attr_string(g, "diagnostic_status");
+}
+
 }  // namespace cf::h5

@@ -8,6 +8,7 @@
 // writer takes the mesh and the snapshots by reference (nothing is copied); the reader
 // returns one record.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,5 +48,10 @@ ResultRecord read_result(const File& f, bool with_nodes = true);
 
 /// Root attribute total_steps alone.
 std::int64_t read_total_steps(const File& f);
+
+/// Attribute diagnostic_status of /snapshots/<step> (result and checkpoint): present only when a
+/// per-snapshot diagnostic failed, e.g. "FAILED gi: <reason>" (the failed value is NaN).
+void write_diagnostic_status(File& f, std::int64_t step, const std::string& status);
+std::optional<std::string> read_diagnostic_status(const File& f, std::int64_t step);
 
 }  // namespace cf::h5

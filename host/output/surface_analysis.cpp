@@ -1,5 +1,8 @@
 #include "host/output/surface_analysis.hpp"
 
+#include <fmt/format.h>
+#include <hdf5.h>
+
 #include <algorithm>
 #include <cctype>
 #include <stdexcept>
@@ -14,6 +17,7 @@ namespace {
 
 constexpr const char* kSmoothedSuffix = "_smoothed";
 constexpr const char* kRefusedPrefix = "INPUT: ";
+constexpr const char* kNumericalPrefix = "NUMERICAL: ";
 
 std::vector<double> to_vec(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
 
@@ -172,7 +176,8 @@ SurfaceAnalysisRecord read_surface_analysis(const File& f, const std::string& g)
 // ------------------------------------------------------------------------------ /analysis/<step>
 
 std::string SnapshotAnalysisRecord::status() const {
-  return analysis ? analysis->status : std::string(kRefusedPrefix) + refused;
+  if (analysis) return analysis->status;
+  return std::string(refusal_kind == RefusalKind::Numerical ? kNumericalPrefix : kRefusedPrefix) + refused;
 }
 
 std::string snapshot_analysis_group(std::int64_t step) {
@@ -212,13 +217,40 @@ SnapshotAnalysisRecord read_snapshot_analysis(const File& f, std::int64_t step) 
   SnapshotAnalysisRecord r;
   r.step = step;
   const std::string status = f.attr_string(g, "status");
-  if (status.rfind(kRefusedPrefix, 0) == 0 && !f.exists(g + "/textures")) {
-    r.refused = status.substr(std::string(kRefusedPrefix).size());
-    return r;
-  }
+  for (const auto& [prefix, kind] : {std::pair{kRefusedPrefix, RefusalKind::Input},
+                                      std::pair{kNumericalPrefix, RefusalKind::Numerical}})
+    if (status.rfind(prefix, 0) == 0 && !f.exists(g + "/textures")) {
+      r.refused = status.substr(std::string(prefix).size());
+      r.refusal_kind = kind;
+      return r;
+    }
   r.analysis = read_surface_analysis(f, g);
   r.mapped_back = f.attr_int(g, "mapped_back") != 0;
   return r;
+}
+
+void remove_snapshot_analysis(File& f, std::int64_t step) {
+  const std::string g = snapshot_analysis_group(step);
+  if (H5Ldelete(f.id(), g.c_str(), H5P_DEFAULT) < 0)
+    throw IoError(fmt::format("{}: cannot remove the old group {} to recompute it", f.path().string(), g));
+}
+
+std::string stale_snapshot_analysis_reason(const File& f, std::int64_t step, const std::string& texture, double T,
+                                           const std::string& mass, std::int64_t eigenpairs, bool mapped_back) {
+  const std::string g = snapshot_analysis_group(step);
+  if (!f.has_attr(g, "status")) return "the earlier analysis recorded no status";
+  const std::string status = f.attr_string(g, "status");
+  if (status != "OK") return "the earlier analysis failed (" + status.substr(0, 120) + ")";
+  const std::string sm = g + "/textures/" + texture + "_smoothed";
+  if (!f.exists(sm)) return "the earlier analysis smoothed another texture";
+  if (!f.has_attr(sm, "T") || f.attr_double(sm, "T") != T) return "the earlier analysis used another smoothing time";
+  if (!f.has_attr(g + "/eigen", "mass") || f.attr_string(g + "/eigen", "mass") != mass)
+    return "the earlier analysis used another mass matrix";
+  if (!f.has_attr(g + "/eigen", "n_requested") || f.attr_int(g + "/eigen", "n_requested") != eigenpairs)
+    return "the earlier analysis computed another number of eigenpairs";
+  if (!f.has_attr(g, "mapped_back") || (f.attr_int(g, "mapped_back") != 0) != mapped_back)
+    return "the earlier analysis was mapped back differently";
+  return "";
 }
 
 }  // namespace cf::h5

@@ -69,13 +69,18 @@ void write_surface_analysis(File& f, const std::string& group, const SurfaceAnal
 /// Reads group `group` back. DataError naming the file and object when a part is missing.
 SurfaceAnalysisRecord read_surface_analysis(const File& f, const std::string& group);
 
+/// Why a snapshot has no analysis: the input checks refused its surface (status "INPUT: ...")
+/// or a computation failed on it, e.g. the convex hull (status "NUMERICAL: ...").
+enum class RefusalKind { Input, Numerical };
+
 /// One /analysis/<step> group of a result.
 struct SnapshotAnalysisRecord {
   std::int64_t step = 0;
   std::optional<SurfaceAnalysisRecord> analysis;  ///< absent when the input checks refused the surface
   bool mapped_back = false;                       ///< positions mapped back by M_ab^-1 (with analysis)
   std::string refused;                            ///< why the surface was refused (without analysis)
-  /// The group's status attribute: analysis->status, or "INPUT: " + refused.
+  RefusalKind refusal_kind = RefusalKind::Input;  ///< with `refused`
+  /// The group's status attribute: analysis->status, or "INPUT: " / "NUMERICAL: " + refused.
   std::string status() const;
 };
 
@@ -86,5 +91,13 @@ bool has_snapshot_analysis(const File& f, std::int64_t step);
 std::vector<std::int64_t> list_snapshot_analyses(const File& f);
 void write_snapshot_analysis(File& f, const SnapshotAnalysisRecord& r);
 SnapshotAnalysisRecord read_snapshot_analysis(const File& f, std::int64_t step);
+/// Deletes /analysis/<step> (before it is recomputed). IoError naming the file when HDF5 fails.
+void remove_snapshot_analysis(File& f, std::int64_t step);
+
+/// Why the existing /analysis/<step> group cannot be kept for a request, or "" when it can: a
+/// status other than OK (a failed analysis is retried), or options other than those recorded
+/// with it (smoothed texture and its time T, mass, eigenpairs requested, mapping back).
+std::string stale_snapshot_analysis_reason(const File& f, std::int64_t step, const std::string& texture, double T,
+                                           const std::string& mass, std::int64_t eigenpairs, bool mapped_back);
 
 }  // namespace cf::h5

@@ -14,6 +14,7 @@
 #include "host/mesh/reorder.hpp"
 #include "host/sim/simulation.hpp"
 #include "host/study/member_files.hpp"
+#include "host/study/member_identity.hpp"
 
 namespace cf {
 namespace fs = std::filesystem;
@@ -80,10 +81,13 @@ StudyPrepared prepare_study(const StudyConfig& cfg, bool quiet) {
 void simulate_member(const StudyConfig& cfg, const StudyPrepared& p, const Member& m, const StudyOptions& opt) {
   const fs::path out = member_result_path(cfg.out_dir, m);
   const MemberLock lock(fs::path(out.string() + ".lock"), fmt::format("member {} {}", m.index, m.name()), opt.quiet);
-  if (is_complete(out)) {
+  std::string why;
+  const RunIdentity id = member_run_identity(p, m);
+  if (member_matches(out, id.hash(), &why, &id)) {
     if (!opt.quiet) spdlog::info("study: member {} ({}) is complete, skipped", m.index, m.name());
     return;
   }
+  if (!why.empty()) spdlog::warn("study: member {} ({}): {}; recomputed", m.index, m.name(), why);
   RunSpec spec;
   spec.mesh = p.mesh;
   spec.norm = p.norm;
@@ -97,6 +101,7 @@ void simulate_member(const StudyConfig& cfg, const StudyPrepared& p, const Membe
   spec.checkpoint_every = cfg.checkpoint_every;
   spec.checkpoint_seconds = cfg.checkpoint_seconds;
   spec.resume = true;
+  spec.restart_foreign_checkpoint = true;
   spec.quiet = opt.quiet;
   spec.label = fmt::format("member {} {}", m.index, m.name());
   spec.command_line = fmt::format("cortexfold study {} --member {}", opt.config_path, m.index);
@@ -140,7 +145,7 @@ void simulate_all_members(const StudyConfig& cfg, const StudyPrepared& p, const 
   MemberProcessSpec jobs;
   std::vector<const Member*> pending;
   for (const Member& m : members)
-    if (!is_complete(member_result_path(cfg.out_dir, m))) pending.push_back(&m);
+    if (!member_matches(member_result_path(cfg.out_dir, m), member_run_hash(p, m))) pending.push_back(&m);
   resolve_jobs(cfg, opt, p, static_cast<int>(pending.size()), jobs);
   if (jobs.jobs > 1) {
     done = static_cast<long long>(members.size() - pending.size());

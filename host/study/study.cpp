@@ -9,6 +9,7 @@
 #include "host/output/study_summary.hpp"
 #include "host/study/figures.hpp"
 #include "host/study/member_files.hpp"
+#include "host/study/member_identity.hpp"
 #include "host/study/simulate_members.hpp"
 #include "host/study/slurm.hpp"
 #include "host/study/study_analysis.hpp"
@@ -54,7 +55,7 @@ fs::path run_study(const StudyConfig& cfg, const StudyOptions& opt) {
     if (opt.mpi_rank != 0) return {};
   }
   for (const Member& m : members) {
-    if (!is_complete(member_result_path(cfg.out_dir, m)))
+    if (!member_matches(member_result_path(cfg.out_dir, m), member_run_hash(p, m)))
       throw DataError("incomplete-study",
                       fmt::format("{}: member {} ({}) has no complete result; run its simulation "
                                   "(cortexfold study CONFIG --member {}) before --merge",
@@ -68,7 +69,7 @@ fs::path run_study(const StudyConfig& cfg, const StudyOptions& opt) {
   }
   prog.finish();
   const h5::StudySummaryRecord rec = gather_summary(cfg, p, members, ref);
-  const fs::path summary = write_summary(cfg.out_dir / "summary.h5", rec);
+  const fs::path summary = write_summary(cfg.out_dir / "summary.h5", rec, cfg, members);
   if (!opt.quiet) spdlog::info("study: wrote {}", summary.string());
   report_failed_comparisons(rec, summary);
   if (opt.figures) make_figures(summary, cfg.out_dir / "figures", opt.quiet);

@@ -13,6 +13,7 @@
 #include "host/output/h5file.hpp"
 #include "host/output/schema.hpp"
 #include "host/study/member_files.hpp"
+#include "host/study/member_identity.hpp"
 
 namespace cf {
 namespace fs = std::filesystem;
@@ -178,11 +179,15 @@ h5::StudyMemberRecord analyse_member(const StudyConfig& cfg, const StudyPrepared
 
 void analyse_member_cached(const StudyConfig& cfg, const StudyPrepared& p, const Member& m, const Member& ref) {
   const fs::path out = member_analysis_path(cfg.out_dir, m);
-  if (is_complete(out)) return;
+  const bool render = render_member(cfg, m), reference_render = m.index == ref.index;
+  const std::string mhash = member_run_hash(p, m), rhash = member_run_hash(p, ref);
+  const std::string ahash = member_analysis_hash(mhash, rhash, cfg.toml_text, render, reference_render);
+  if (member_matches(out, ahash)) return;
   try {
-    const h5::StudyMemberRecord rec = analyse_member(cfg, p, m, ref, render_member(cfg, m), m.index == ref.index);
+    const h5::StudyMemberRecord rec = analyse_member(cfg, p, m, ref, render, reference_render);
     auto A = h5::File::create(out);
     h5::write_study_member(A, rec);
+    write_member_analysis_identity(A, ahash, mhash, rhash);
     A.commit();
   } catch (const DataError& e) {
     rethrow_naming(e, m);
@@ -256,9 +261,13 @@ h5::StudySummaryRecord gather_summary(const StudyConfig& cfg, const StudyPrepare
   return S;
 }
 
-fs::path write_summary(const fs::path& path, const h5::StudySummaryRecord& rec) {
+fs::path write_summary(const fs::path& path, const h5::StudySummaryRecord& rec, const StudyConfig& cfg,
+                       const std::vector<Member>& members) {
   auto S = h5::File::create(path);
   h5::write_study_summary(S, rec);
+  write_summary_member_hashes(
+      S, members, [&](const Member& m) { return member_result_path(cfg.out_dir, m); },
+      [&](const Member& m) { return member_analysis_path(cfg.out_dir, m); });
   S.commit();
   return path;
 }

@@ -37,8 +37,10 @@ void analyse_member_cached(const StudyConfig& cfg, const StudyPrepared& p, const
 h5::StudySummaryRecord gather_summary(const StudyConfig& cfg, const StudyPrepared& p,
                                       const std::vector<Member>& members, const Member& ref);
 
-/// The summary written atomically to `path`; returns it.
-std::filesystem::path write_summary(const std::filesystem::path& path, const h5::StudySummaryRecord& rec);
+/// The summary written atomically to `path`, with the run hashes of the member files it was
+/// built from (host/study/member_identity.hpp); returns it.
+std::filesystem::path write_summary(const std::filesystem::path& path, const h5::StudySummaryRecord& rec,
+                                    const StudyConfig& cfg, const std::vector<Member>& members);
 
 /// Comparisons without a correlation are statuses of the summary, not errors; but a study in
 /// which not one comparison gave a correlation (not even the reference with itself) has no
