@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "host/core/error.hpp"
+#include "host/core/input_file.hpp"
 
 namespace cf {
 
@@ -182,11 +183,7 @@ toml::table parse_toml_string(const std::string& text, const std::string& name) 
 }
 
 toml::table parse_toml_file(const std::string& path) {
-  std::ifstream is(path, std::ios::binary);
-  if (!is) throw IoError(path + ": cannot read the configuration file");
-  std::stringstream ss;
-  ss << is.rdbuf();
-  return parse_toml_string(ss.str(), path);
+  return parse_toml_string(read_input_file(path, "configuration file"), path);
 }
 
 }  // namespace cf

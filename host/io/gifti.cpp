@@ -225,6 +225,7 @@ SurfaceMesh read_gifti_surface(const std::string& path) {
       }
       s.F(static_cast<Eigen::Index>(f), static_cast<Eigen::Index>(k)) = static_cast<index_t>(v);
     }
+  io_detail::check_surface_read(s, path);
   return s;
 }
 

@@ -15,22 +15,11 @@
 #include <tuple>
 #include <type_traits>
 
+#include "host/core/input_file.hpp"
+
 namespace cf::io_detail {
 
-std::string read_whole_file(const std::string& path) {
-  std::ifstream is(path, std::ios::binary);
-  if (!is) {
-    throw IoError(path + ": cannot open for reading (" + std::strerror(errno) +
-                  "); check the path and its permissions");
-  }
-  is.seekg(0, std::ios::end);
-  std::streamoff n = is.tellg();
-  if (n < 0) throw IoError(path + ": cannot determine the file size (is it a regular file?)");
-  std::string data(static_cast<std::size_t>(n), '\0');
-  is.seekg(0, std::ios::beg);
-  if (n > 0 && !is.read(data.data(), n)) throw IoError(path + ": read failed");
-  return data;
-}
+std::string read_whole_file(const std::string& path) { return read_input_file(path); }
 
 std::string to_lower(std::string_view s) {
   std::string r(s);

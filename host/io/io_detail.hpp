@@ -15,12 +15,20 @@
 #include "host/core/error.hpp"
 #include "host/io/mesh_io.hpp"
 #include "host/io/mesh_source_info.hpp"
+#include "host/mesh/surface_mesh.hpp"
 #include "host/mesh/tet_mesh.hpp"
 
 namespace cf::io_detail {
 
-/// The whole file as bytes. Throws IoError naming the path when it cannot be opened/read.
+/// The whole file as bytes (read_input_file: regular files only). Throws IoError naming the
+/// path when it is not a regular file or cannot be opened/read.
 std::string read_whole_file(const std::string& path);
+
+/// Checks every surface reader's result before it is returned: at least one vertex and one
+/// triangle (kind "empty": 0 facets / 0 vertices would crash every later step) and coordinates
+/// inside the accepted range (kind "coordinate-range", host/mesh/coordinate_range.hpp; vertices
+/// named 0-based). `faces_word` says what the format calls its triangles ("facets").
+void check_surface_read(const SurfaceMesh& s, const std::string& path, std::string_view faces_word = "triangles");
 
 /// Lowercase copy of an extension-like string.
 std::string to_lower(std::string_view s);

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "host/core/atomic_file.hpp"
+#include "host/core/input_file.hpp"
 #include "host/io/io_detail.hpp"
 #include "host/io/mesh_source_info.hpp"
 #include "host/io/vtu.hpp"
@@ -23,11 +24,7 @@ MeshFormat detect_mesh_format(const std::string& path) {
     // Medit files start with the keyword MeshVersionFormatted (after optional '#' comments);
     // Netgen neutral files start with the node count.
     // The first 4 KiB decide (the keyword comes first, after comments).
-    std::ifstream is(path, std::ios::binary);
-    if (!is) (void)io_detail::read_whole_file(path);  // throws the IoError naming the path
-    std::string data(4096, '\0');
-    is.read(data.data(), static_cast<std::streamsize>(data.size()));
-    data.resize(static_cast<std::size_t>(is.gcount()));
+    const std::string data = read_input_file(path, "mesh file", 4096);
     io_detail::TokenReader tr(data, path, '#');
     std::string_view tok;
     if (tr.next(tok) && io_detail::to_lower(tok) == "meshversionformatted") return MeshFormat::Medit;
@@ -45,6 +42,7 @@ MeshFormat detect_mesh_format(const std::string& path) {
 namespace io_detail {
 
 TetMesh read_tet_mesh_with_info(const std::string& path, MeshFormat fmt, MeshSourceInfo& info) {
+  check_input_file(path, "mesh file");  // before the extension: "/dev/zero is a character device"
   if (fmt == MeshFormat::Auto) fmt = detect_mesh_format(path);
   const std::string data = read_whole_file(path);
   switch (fmt) {

@@ -12,9 +12,11 @@
 #include <string>
 
 #include "host/core/atomic_file.hpp"
+#include "host/core/input_file.hpp"
 #include "host/io/io_detail.hpp"
 #include "host/io/mesh_io.hpp"
 #include "host/io/surface_formats.hpp"
+#include "host/mesh/coordinate_range.hpp"
 
 namespace cf {
 
@@ -35,6 +37,21 @@ SurfaceFormat detect_surface_format(const std::string& path) {
   throw_data_error("unsupported", path, 0,
                    "unknown surface extension; use .off, .stl, .ply, .gii (.surf.gii), or a tet mesh "
                    "(.mesh/.msh/.vtu) whose boundary is taken");
+}
+
+void io_detail::check_surface_read(const SurfaceMesh& s, const std::string& path, std::string_view faces_word) {
+  if (s.num_vertices() == 0 || s.num_faces() == 0) {
+    throw_data_error("empty", path, 0,
+                     "the surface has " + std::to_string(s.num_vertices()) + " vertices and " +
+                         std::to_string(s.num_faces()) + " " + std::string(faces_word) +
+                         "; nothing to describe, analyse or mesh (a closed surface needs at least 4 vertices and 4 "
+                         "triangles): check the export");
+  }
+  if (const auto issue = find_coordinate_range_issue(s.V)) {
+    throw_data_error("coordinate-range", path, 0,
+                     "vertex " + std::to_string(issue->row) + " (0-based) " +
+                         describe_coordinate_range_issue(*issue, "vertex " + std::to_string(issue->row2)));
+  }
 }
 
 namespace {
@@ -124,6 +141,7 @@ SurfaceMesh read_off(const std::string& path) {
         "trailing-garbage", path, lr.line(),
         "unexpected content after the last of the " + std::to_string(nf) + " faces; remove it or fix the counts");
   }
+  io_detail::check_surface_read(s, path, "faces");
   return s;
 }
 
@@ -204,7 +222,9 @@ SurfaceMesh read_stl(const std::string& path) {
           corners.push_back(p);
         }
       }
-      return weld_corners(corners, path);
+      SurfaceMesh s = weld_corners(corners, path);
+      io_detail::check_surface_read(s, path, "facets");
+      return s;
     }
     if (!ascii_header) {
       throw_data_error(84 + 50ull * n > data.size() ? "truncated" : "trailing-garbage", path, 0,
@@ -286,7 +306,9 @@ SurfaceMesh read_stl(const std::string& path) {
     throw_data_error("truncated", path, lr.line(), "file ends before 'endsolid' (inside or after a facet)");
   }
   io_detail::check_count(static_cast<long long>(corners.size() / 3), path, lr.line(), "facet count", SIZE_MAX, 0);
-  return weld_corners(corners, path);
+  SurfaceMesh s = weld_corners(corners, path);
+  io_detail::check_surface_read(s, path, "facets");
+  return s;
 }
 
 void write_stl(const SurfaceMesh& s, const std::string& path) {
@@ -570,6 +592,7 @@ SurfaceMesh read_ply_impl(const std::string& path, std::vector<SurfaceTexture>* 
     throw_data_error("trailing-garbage", path, body.end_line(),
                      "data after the last declared element; remove it or fix the counts");
   }
+  io_detail::check_surface_read(s, path, "faces");
   return s;
 }
 
@@ -621,6 +644,7 @@ SurfaceMesh read_ply(const std::string& path, std::vector<SurfaceTexture>* verte
 }
 
 SurfaceMesh read_surface(const std::string& path, SurfaceFormat fmt) {
+  check_input_file(path, "surface file");  // before the extension: "/dev/zero is a character device"
   if (fmt == SurfaceFormat::Auto) fmt = detect_surface_format(path);
   switch (fmt) {
     case SurfaceFormat::Off:

@@ -3,11 +3,19 @@
 #include <cmath>
 
 #include "host/core/error.hpp"
+#include "host/mesh/coordinate_range.hpp"
 
 namespace cf {
 
 Normalization compute_normalization(const MatX3r& nodes) {
   if (nodes.rows() == 0) throw DataError("empty", "cannot normalise an empty mesh");
+  // Inside the accepted range the mean cannot overflow and s cannot underflow (the readers and
+  // validators refuse the rest with the file named; this guards direct callers).
+  if (const auto issue = find_coordinate_range_issue(nodes)) {
+    throw DataError("coordinate-range", "cannot normalise: node " + std::to_string(issue->row + 1) + " (1-based) " +
+                                            describe_coordinate_range_issue(
+                                                *issue, "node " + std::to_string(issue->row2 + 1) + " (1-based)"));
+  }
   Normalization n;
   n.center = nodes.colwise().mean().transpose();
   real_t s = 0;

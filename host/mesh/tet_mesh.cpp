@@ -10,6 +10,7 @@
 
 #include "host/core/error.hpp"
 #include "host/io/mesh_source_info.hpp"
+#include "host/mesh/coordinate_range.hpp"
 
 namespace cf {
 
@@ -88,6 +89,10 @@ ValidateReport validate_tet_mesh(TetMesh& mesh, const ValidateOptions& opt, cons
                       "has a non-finite coordinate (" + fmt_g(mesh.nodes(i, k)) + "); every coordinate must be finite");
       }
     }
+  }
+  // Magnitudes and extent (before any volume: 1e308 would overflow them, 1e-300 underflow).
+  if (const auto issue = find_coordinate_range_issue(mesh.nodes)) {
+    nm.node_error("coordinate-range", issue->row, describe_coordinate_range_issue(*issue, nm.node(issue->row2)));
   }
   // Index range and repeated nodes.
   for (index_t t = 0; t < nt; ++t) {

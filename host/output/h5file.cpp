@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "host/core/error.hpp"
+#include "host/core/input_file.hpp"
 
 namespace cf::h5 {
 namespace fs = std::filesystem;
@@ -372,6 +373,7 @@ File File::open_read(const fs::path& path) {
                   "`cortexfold simulate` / `analyze` / `study`)");
   }
   if (fs::is_directory(path, ec)) throw IoError(path.string() + ": is a folder, expected an HDF5 file");
+  check_input_file(path.string(), "HDF5 file");
   htri_t is = H5Fis_hdf5(path.c_str());
   if (is < 0) throw IoError(path.string() + ": cannot read (" + hdf5_error_detail() + ")");
   if (is == 0) {

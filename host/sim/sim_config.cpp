@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "host/core/error.hpp"
+#include "host/core/input_file.hpp"
 
 namespace cf {
 
@@ -217,6 +218,7 @@ std::string apply_toml_config(const std::string& path, SimConfig& cfg) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw IoError("config file " + path + " is a folder, expected a TOML file");
+  check_input_file(path, "config file");
   std::ifstream in(path);
   if (!in) throw IoError("cannot read config file " + path);
   std::stringstream ss;

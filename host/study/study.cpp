@@ -21,6 +21,7 @@
 #include "host/analysis/affine_fit.hpp"
 #include "host/core/atomic_file.hpp"
 #include "host/core/error.hpp"
+#include "host/core/input_file.hpp"
 #include "host/core/progress.hpp"
 #include "host/core/signals.hpp"
 #include "host/core/toml_reader.hpp"
@@ -596,6 +597,7 @@ StudyConfig load_study_config(const std::string& path) {
   if (path.empty()) return parse_study_config(default_study_toml(), "<embedded default study>", fs::current_path());
   std::error_code ec;
   if (fs::is_directory(path, ec)) throw IoError(path + ": is a folder, expected a study TOML file");
+  check_input_file(path, "study configuration");
   std::ifstream is(path, std::ios::binary);
   if (!is) throw IoError(path + ": cannot read the study configuration");
   std::stringstream ss;
