@@ -45,6 +45,12 @@ find_library(SUITESPARSE_CONFIG_LIBRARY suitesparseconfig REQUIRED)
 add_library(cortexfold_gmsh INTERFACE)
 target_include_directories(cortexfold_gmsh SYSTEM INTERFACE ${GMSH_INCLUDE_DIR})
 target_link_libraries(cortexfold_gmsh INTERFACE ${GMSH_LIBRARY})
+# Qhull (convex hull, host/analysis/convex_hull.cpp): the reentrant C library libqhull_r.
+find_path(QHULL_INCLUDE_DIR libqhull_r/libqhull_r.h REQUIRED)
+find_library(QHULL_R_LIBRARY qhull_r REQUIRED)
+add_library(cortexfold_qhull INTERFACE)
+target_include_directories(cortexfold_qhull SYSTEM INTERFACE ${QHULL_INCLUDE_DIR})
+target_link_libraries(cortexfold_qhull INTERFACE ${QHULL_R_LIBRARY})
 add_library(cortexfold_cholmod INTERFACE)
 target_include_directories(cortexfold_cholmod SYSTEM INTERFACE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(cortexfold_cholmod INTERFACE ${CHOLMOD_LIBRARY} ${SUITESPARSE_CONFIG_LIBRARY})
@@ -94,7 +100,7 @@ cortexfold_add_library(cortexfold_gen host/gen PUBLIC cortexfold_mesh PRIVATE co
 cortexfold_add_library(cortexfold_output host/output
   PUBLIC cortexfold_mesh HDF5::HDF5 tomlplusplus::tomlplusplus)
 cortexfold_add_library(cortexfold_analysis host/analysis
-  PUBLIC cortexfold_mesh cortexfold_io cortexfold_output PRIVATE cortexfold_cholmod PkgConfig::ARPACK)
+  PUBLIC cortexfold_mesh cortexfold_io cortexfold_output PRIVATE cortexfold_cholmod cortexfold_qhull PkgConfig::ARPACK)
 cortexfold_add_library(cortexfold_sim host/sim
   PUBLIC cortexfold_mesh cortexfold_io cortexfold_output cortexfold_kernels cortexfold_analysis)
 cortexfold_add_library(cortexfold_study host/study

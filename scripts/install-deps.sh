@@ -10,6 +10,7 @@ PKGS=(
   libeigen3-dev libsuitesparse-dev libopenblas-dev libspectra-dev libarpack2-dev
   libhdf5-dev hdf5-tools libgmsh-dev gmsh
   libnanoflann-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev libspdlog-dev
+  libqhull-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-numpy python3-h5py python3-matplotlib python3-nibabel
   # sanitizer and fuzz stages of scripts/test.sh: clang with its sanitizer/libFuzzer runtimes,

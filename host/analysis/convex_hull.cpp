@@ -1,241 +1,160 @@
+// Convex hull by Qhull (libqhull_r, the reentrant C library: Barber, Dobkin & Huhdanpaa 1996),
+// option "Qt": facets merged where the points are coplanar within Qhull's own precision
+// estimate, then triangulated. Qhull's merging is what makes the hull robust on real surfaces of
+// 10^5-10^6 nearly coplanar points.
 #include "host/analysis/convex_hull.hpp"
+
+#include <fmt/format.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <unordered_map>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
 #include <vector>
 
 #include "host/core/error.hpp"
+
+extern "C" {
+#include <libqhull_r/libqhull_r.h>
+}
 
 namespace cf::analysis {
 
 namespace {
 
-struct Face {
-  std::array<index_t, 3> v;
-  std::array<index_t, 3> nbr;  // nbr[i]: face across edge v[i] -> v[(i+1)%3]
-  Eigen::Vector3d n;
-  double d = 0;
-  std::vector<index_t> outside;
-  index_t furthest = -1;
-  double furthest_dist = 0;
-  bool alive = true;
-};
-
-class Quickhull {
+// Qhull's messages go to a memory stream so that a failure can quote them.
+class ErrStream {
  public:
-  explicit Quickhull(const MatX3r& P) : P_(P) {}
-
-  ConvexHull run() {
-    const index_t np = static_cast<index_t>(P_.rows());
-    if (np < 4) throw DataError("degenerate-points", "convex hull needs at least 4 points");
-    const Eigen::Vector3d lo = P_.colwise().minCoeff(), hi = P_.colwise().maxCoeff();
-    eps_ = 1e-11 * (hi - lo).norm();
-    if (!(eps_ > 0) || !std::isfinite(eps_))
-      throw DataError("degenerate-points", "convex hull: points are all equal or not finite");
-    initial_simplex();
-    // Assign points.
-    std::vector<index_t> all;
-    all.reserve(np);
-    for (index_t i = 0; i < np; ++i)
-      if (i != s_[0] && i != s_[1] && i != s_[2] && i != s_[3]) all.push_back(i);
-    assign(all, {0, 1, 2, 3});
-    std::vector<index_t> stack = {0, 1, 2, 3};
-    while (!stack.empty()) {
-      const index_t f = stack.back();
-      stack.pop_back();
-      if (!faces_[f].alive || faces_[f].outside.empty()) continue;
-      add_point(f, stack);
-    }
-    ConvexHull h;
-    index_t alive = 0;
-    for (const Face& f : faces_) alive += f.alive;
-    h.F.resize(alive, 3);
-    index_t r = 0;
-    for (const Face& f : faces_) {
-      if (!f.alive) continue;
-      const Eigen::Vector3d a = P_.row(f.v[0]), b = P_.row(f.v[1]), c = P_.row(f.v[2]);
-      h.area += 0.5 * (b - a).cross(c - a).norm();
-      h.volume += a.dot(b.cross(c)) / 6.0;
-      h.F.row(r++) << f.v[0], f.v[1], f.v[2];
-    }
-    return h;
+  ErrStream() : f_(open_memstream(&buf_, &len_)) {}
+  ~ErrStream() {
+    if (f_) std::fclose(f_);
+    std::free(buf_);
+  }
+  ErrStream(const ErrStream&) = delete;
+  ErrStream& operator=(const ErrStream&) = delete;
+  FILE* file() const { return f_ ? f_ : stderr; }
+  /// The first line of what Qhull wrote (its error code and summary), at most 300 characters.
+  std::string first_line() {
+    if (!f_) return {};
+    std::fflush(f_);
+    std::string s(buf_ ? buf_ : "", len_);
+    const std::size_t a = s.find_first_not_of(" \n");
+    if (a == std::string::npos) return {};
+    s = s.substr(a, std::min(s.find('\n', a), a + 300) - a);
+    return s;
   }
 
  private:
-  Eigen::Vector3d pt(index_t i) const { return P_.row(i).transpose(); }
-  double dist(const Face& f, index_t i) const { return f.n.dot(pt(i)) - f.d; }
+  char* buf_ = nullptr;
+  std::size_t len_ = 0;
+  FILE* f_;
+};
 
-  index_t make_face(index_t a, index_t b, index_t c) {
-    Face f;
-    f.v = {a, b, c};
-    f.nbr = {-1, -1, -1};
-    const Eigen::Vector3d n = (pt(b) - pt(a)).cross(pt(c) - pt(a));
-    const double len = n.norm();
-    f.n = len > 0 ? Eigen::Vector3d(n / len) : Eigen::Vector3d::Zero();
-    f.d = f.n.dot(pt(a));
-    faces_.push_back(std::move(f));
-    return static_cast<index_t>(faces_.size()) - 1;
+// One Qhull run; frees everything Qhull allocated on every path.
+class Qhull {
+ public:
+  explicit Qhull(FILE* err) { qh_zero(&qh_, err); }
+  ~Qhull() {
+    qh_freeqhull(&qh_, !qh_ALL);
+    int curlong = 0, totlong = 0;
+    qh_memfreeshort(&qh_, &curlong, &totlong);
   }
-
-  void initial_simplex() {
-    const index_t np = static_cast<index_t>(P_.rows());
-    // Extreme points along the axes; the farthest pair among them.
-    std::array<index_t, 6> ext{};
-    for (int d = 0; d < 3; ++d) {
-      Eigen::Index imin, imax;
-      P_.col(d).minCoeff(&imin);
-      P_.col(d).maxCoeff(&imax);
-      ext[2 * d] = static_cast<index_t>(imin);
-      ext[2 * d + 1] = static_cast<index_t>(imax);
-    }
-    double best = -1;
-    for (int i = 0; i < 6; ++i)
-      for (int j = i + 1; j < 6; ++j) {
-        const double dd = (pt(ext[i]) - pt(ext[j])).squaredNorm();
-        if (dd > best) {
-          best = dd;
-          s_[0] = ext[i];
-          s_[1] = ext[j];
-        }
-      }
-    const Eigen::Vector3d a = pt(s_[0]), u = (pt(s_[1]) - a).normalized();
-    best = -1;
-    for (index_t i = 0; i < np; ++i) {
-      const Eigen::Vector3d w = pt(i) - a;
-      const double dd = (w - w.dot(u) * u).squaredNorm();
-      if (dd > best) {
-        best = dd;
-        s_[2] = i;
-      }
-    }
-    if (std::sqrt(best) <= eps_) throw DataError("degenerate-points", "convex hull: the points are collinear");
-    const Eigen::Vector3d n = (pt(s_[1]) - a).cross(pt(s_[2]) - a).normalized();
-    best = -1;
-    for (index_t i = 0; i < np; ++i) {
-      const double dd = std::abs(n.dot(pt(i) - a));
-      if (dd > best) {
-        best = dd;
-        s_[3] = i;
-      }
-    }
-    if (best <= eps_) throw DataError("degenerate-points", "convex hull: the points are coplanar");
-    // Orient so that s3 is below face (s0, s1, s2).
-    if (n.dot(pt(s_[3]) - a) > 0) std::swap(s_[1], s_[2]);
-    const index_t p0 = s_[0], p1 = s_[1], p2 = s_[2], p3 = s_[3];
-    make_face(p0, p1, p2);
-    make_face(p0, p3, p1);
-    make_face(p1, p3, p2);
-    make_face(p2, p3, p0);
-    link_all_initial();
+  Qhull(const Qhull&) = delete;
+  Qhull& operator=(const Qhull&) = delete;
+  int run(std::vector<double>& xyz, FILE* err) {
+    char options[] = "qhull Qt";
+    return qh_new_qhull(&qh_, 3, static_cast<int>(xyz.size() / 3), xyz.data(), False, options, nullptr, err);
   }
+  qhT* get() { return &qh_; }
 
-  void link_all_initial() {
-    for (index_t f = 0; f < 4; ++f)
-      for (int i = 0; i < 3; ++i) {
-        const index_t a = faces_[f].v[i], b = faces_[f].v[(i + 1) % 3];
-        for (index_t g = 0; g < 4; ++g) {
-          if (g == f) continue;
-          for (int j = 0; j < 3; ++j)
-            if (faces_[g].v[j] == b && faces_[g].v[(j + 1) % 3] == a) faces_[f].nbr[i] = g;
-        }
-      }
-  }
-
-  void assign(const std::vector<index_t>& pts, const std::vector<index_t>& cand) {
-    for (index_t p : pts)
-      for (index_t f : cand) {
-        Face& F = faces_[f];
-        const double dd = dist(F, p);
-        if (dd > eps_) {
-          F.outside.push_back(p);
-          if (dd > F.furthest_dist) {
-            F.furthest_dist = dd;
-            F.furthest = p;
-          }
-          break;
-        }
-      }
-  }
-
-  void add_point(index_t f0, std::vector<index_t>& stack) {
-    const index_t p = faces_[f0].furthest;
-    // Visible set by breadth from f0.
-    std::vector<index_t> visible = {f0};
-    visited_.resize(faces_.size(), 0);
-    visited_[f0] = 1;
-    for (size_t q = 0; q < visible.size(); ++q) {
-      const Face& F = faces_[visible[q]];
-      for (int i = 0; i < 3; ++i) {
-        const index_t g = F.nbr[i];
-        if (g < 0 || visited_[g]) continue;
-        if (dist(faces_[g], p) > eps_) {
-          visited_[g] = 1;
-          visible.push_back(g);
-        }
-      }
-    }
-    // Horizon edges: (a -> b) of a visible face whose neighbour is not visible.
-    struct Edge {
-      index_t a, b, out;
-    };
-    std::vector<Edge> horizon;
-    for (index_t f : visible)
-      for (int i = 0; i < 3; ++i) {
-        const index_t g = faces_[f].nbr[i];
-        if (!visited_[g]) horizon.push_back({faces_[f].v[i], faces_[f].v[(i + 1) % 3], g});
-      }
-    std::unordered_map<index_t, index_t> by_start, by_end;
-    std::vector<index_t> created;
-    created.reserve(horizon.size());
-    for (const Edge& e : horizon) {
-      const index_t nf = make_face(e.a, e.b, p);
-      visited_.push_back(0);
-      created.push_back(nf);
-      if (!by_start.emplace(e.a, nf).second || !by_end.emplace(e.b, nf).second)
-        throw NumericalError("convex hull: inconsistent horizon at point " + std::to_string(p) +
-                             " (nearly coplanar points beyond the tolerance)");
-      Face& out = faces_[e.out];
-      faces_[nf].nbr[0] = e.out;
-      for (int j = 0; j < 3; ++j)
-        if (out.v[j] == e.b && out.v[(j + 1) % 3] == e.a) out.nbr[j] = nf;
-    }
-    for (index_t nf : created) {
-      Face& F = faces_[nf];
-      auto s = by_start.find(F.v[1]);
-      auto t = by_end.find(F.v[0]);
-      if (s == by_start.end() || t == by_end.end())
-        throw NumericalError("convex hull: open horizon at point " + std::to_string(p));
-      F.nbr[1] = s->second;
-      F.nbr[2] = t->second;
-    }
-    std::vector<index_t> orphans;
-    for (index_t f : visible) {
-      Face& F = faces_[f];
-      F.alive = false;
-      for (index_t q : F.outside)
-        if (q != p) orphans.push_back(q);
-      F.outside.clear();
-      F.outside.shrink_to_fit();
-    }
-    for (index_t f : visible) visited_[f] = 0;
-    assign(orphans, created);
-    for (index_t nf : created)
-      if (!faces_[nf].outside.empty()) stack.push_back(nf);
-  }
-
-  const MatX3r& P_;
-  double eps_ = 0;
-  std::array<index_t, 4> s_{};
-  std::vector<Face> faces_;
-  std::vector<char> visited_;
+ private:
+  qhT qh_;
 };
 
 }  // namespace
 
-ConvexHull convex_hull(const MatX3r& P) { return Quickhull(P).run(); }
+ConvexHull convex_hull(const MatX3r& P) {
+  const index_t np = static_cast<index_t>(P.rows());
+  if (np < 4) throw DataError("degenerate-points", "convex hull needs at least 4 points, got " + std::to_string(np));
+  if (!P.allFinite()) throw DataError("degenerate-points", "convex hull: a point has a non-finite coordinate");
+  const double maxabs = P.cwiseAbs().maxCoeff();
+  const Eigen::RowVector3d lo = P.colwise().minCoeff(), hi = P.colwise().maxCoeff();
+  if (!((hi - lo).maxCoeff() > 0)) throw DataError("degenerate-points", "convex hull: the points are all equal");
+  // Qhull sees the points scaled by a power of two into [-2, 2] (exact: the same hull, and no
+  // overflow in its determinants for points near 1e300 or underflow near 1e-300). Areas and
+  // volumes are computed on the scaled points too and scaled back by 4^e and 8^e, which is
+  // exact as well, so they equal the direct computation on P whenever that is representable.
+  const int e = std::ilogb(maxabs);
+  std::vector<double> xyz(static_cast<std::size_t>(np) * 3);
+  for (index_t i = 0; i < np; ++i)
+    for (int k = 0; k < 3; ++k) xyz[3 * static_cast<std::size_t>(i) + k] = std::ldexp(P(i, k), -e);
+
+  ErrStream err;
+  Qhull qh(err.file());
+  const int code = qh.run(xyz, err.file());
+  if (code == qh_ERRsingular) {
+    throw DataError("degenerate-points",
+                    "convex hull: the " + std::to_string(np) +
+                        " points are coplanar or collinear (no 3-D hull; Qhull: " + err.first_line() + ")");
+  }
+  if (code == qh_ERRmem) throw std::bad_alloc();
+  if (code != 0) {
+    throw NumericalError("convex hull of " + std::to_string(np) + " points failed (Qhull exit code " +
+                         std::to_string(code) + ": " + err.first_line() + ")");
+  }
+
+  // Triangles: a simplicial facet's vertex set (Qhull stores it by decreasing vertex id), with
+  // two swapped unless toporient == qh_ORIENTclock, which orients every triangle
+  // counter-clockwise seen from outside (checked by the tests: positive volume, closed outward
+  // surface).
+  qhT* q = qh.get();
+  std::vector<std::array<index_t, 3>> tris;
+  tris.reserve(static_cast<std::size_t>(q->num_facets));
+  for (facetT* facet = q->facet_list; facet && facet->next; facet = facet->next) {
+    if (qh_setsize(q, facet->vertices) != 3) {
+      throw NumericalError("convex hull: Qhull returned a facet with " +
+                           std::to_string(qh_setsize(q, facet->vertices)) + " vertices under option Qt");
+    }
+    std::array<index_t, 3> t{};
+    for (int k = 0; k < 3; ++k) {
+      const auto* v = static_cast<vertexT*>(facet->vertices->e[k].p);
+      t[static_cast<std::size_t>(k)] = static_cast<index_t>(qh_pointid(q, v->point));
+    }
+    if (facet->toporient != qh_ORIENTclock) std::swap(t[0], t[1]);
+    tris.push_back(t);
+  }
+  // Canonical order (each triangle rotated to start at its smallest index, then sorted), so
+  // that the result and the summation order of area and volume do not depend on Qhull's
+  // internal facet order.
+  for (auto& t : tris) std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+  std::sort(tris.begin(), tris.end());
+
+  ConvexHull h;
+  h.F.resize(static_cast<Eigen::Index>(tris.size()), 3);
+  double area = 0, volume = 0;
+  auto scaled = [&](index_t i) {
+    const std::size_t r = 3 * static_cast<std::size_t>(i);
+    return Eigen::Vector3d(xyz[r], xyz[r + 1], xyz[r + 2]);
+  };
+  for (std::size_t r = 0; r < tris.size(); ++r) {
+    const auto& t = tris[r];
+    const Eigen::Vector3d a = scaled(t[0]), b = scaled(t[1]), c = scaled(t[2]);
+    area += 0.5 * (b - a).cross(c - a).norm();
+    volume += a.dot(b.cross(c)) / 6.0;
+    h.F.row(static_cast<Eigen::Index>(r)) << t[0], t[1], t[2];
+  }
+  h.area = std::ldexp(area, 2 * e);
+  h.volume = std::ldexp(volume, 3 * e);
+  if (!std::isfinite(h.area) || !std::isfinite(h.volume) || !(h.area > 0) || !(h.volume > 0)) {
+    throw DataError("degenerate-points", fmt::format("convex hull: the points' magnitude (up to {:g}", maxabs) +
+                                             ") makes the hull area or volume not representable as a double; "
+                                             "rescale the points");
+  }
+  return h;
+}
 
 GlobalShape global_shape(const SurfaceMesh& s) {
   GlobalShape g;

@@ -1,11 +1,12 @@
 #pragma once
-// 3-D convex hull (Quickhull, Barber, Dobkin & Huhdanpaa 1996) and the global shape measures
-// that need it. Hand-rolled because none of the project's dependencies (Eigen, CGAL-free
-// Debian set: nanoflann, gmsh's C++ API, SuiteSparse) exposes a hull of a point set; qhull is
-// not in the dependency list. Robustness: a point counts as outside a face only when its
-// distance exceeds eps = 1e-11 x (bounding-box diagonal), so coplanar and duplicate points
-// (cube faces, grids) are absorbed instead of creating slivers; the result's faces are
-// oriented outward (counter-clockwise seen from outside).
+// 3-D convex hull (Qhull, libqhull_r: Barber, Dobkin & Huhdanpaa 1996, option "Qt") and the
+// global shape measures that need it. Robustness: Qhull merges facets that are coplanar within
+// its own estimate of the rounding error, so coplanar, nearly coplanar and duplicate points (cube
+// faces, grids, 10^5-10^6 points of a finely meshed real surface) are absorbed instead of
+// creating slivers or an inconsistent horizon. The result's faces are triangles indexing the
+// input points, oriented outward (counter-clockwise seen from outside), in a canonical order
+// (each rotated to start at its smallest index, then sorted) that does not depend on Qhull's
+// internals; points that are not hull vertices are not referenced.
 #include <Eigen/Core>
 
 #include "host/mesh/surface_mesh.hpp"
@@ -18,8 +19,10 @@ struct ConvexHull {
   real_t volume = 0;  ///< enclosed volume
 };
 
-/// P: #P x 3 points. Throws DataError "degenerate-points" when they are coplanar (no 3-D hull)
-/// or fewer than 4, NumericalError if the hull's horizon becomes inconsistent.
+/// P: #P x 3 points. Throws DataError "degenerate-points" when they are fewer than 4, not
+/// finite, all equal, coplanar or collinear (no 3-D hull), or when the hull's area or volume is
+/// not representable as a positive double (magnitudes near 1e150 and beyond, or 1e-150 and
+/// below); NumericalError with Qhull's message for any other Qhull failure.
 ConvexHull convex_hull(const MatX3r& P);
 
 /// Area, enclosed volume and gyrification index (surface area / convex-hull area; 1 for a

@@ -39,7 +39,7 @@ const char* file_type_name(mode_t m) {
 }  // namespace
 
 void check_input_file(const std::string& path, std::string_view what) {
-  struct stat st{};
+  struct stat st {};
   if (::stat(path.c_str(), &st) != 0) refuse_errno(path, what, errno);
   if (!S_ISREG(st.st_mode)) refuse_type(path, what, st.st_mode);
 }
@@ -51,7 +51,7 @@ std::string read_input_file(const std::string& path, std::string_view what, std:
     int fd;
     ~Closer() { ::close(fd); }
   } closer{fd};
-  struct stat st{};
+  struct stat st {};
   if (::fstat(fd, &st) != 0) refuse_errno(path, what, errno);
   if (!S_ISREG(st.st_mode)) refuse_type(path, what, st.st_mode);
   // A regular file never blocks; clearing O_NONBLOCK keeps read() semantics plain.
