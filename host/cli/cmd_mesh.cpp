@@ -24,6 +24,7 @@
 #include "host/io/surface_io.hpp"
 #include "host/mesh/quality.hpp"
 #include "host/mesh/surface_mesh.hpp"
+#include "host/sim/run.hpp"
 
 namespace cf::cli {
 namespace {
@@ -122,6 +123,34 @@ std::array<double, 3> parse_axes(const std::string& text) {
   return v;
 }
 
+// Refuses, before gmsh starts, a size whose predicted mesh (host/gen/generate.hpp's estimate)
+// has more tets than a mesh file may hold (kMaxMeshEntities: the readers refuse more) or needs
+// more memory than this process may use (resolve_memory_limit: CORTEXFOLD_MEMORY_LIMIT, else
+// the available memory). The suggested size is the one whose estimate meets the bound, exact for
+// a uniform mesh (a graded mesh's effective volume changes with h: an approximation there).
+void check_predicted_size(const MeshSizeEstimate& e, double h, bool graded, const std::string& what) {
+  const auto size_for = [&](double tets) { return std::cbrt(kTetsPerSizeCubed * e.effective_volume / tets); };
+  const char* also = graded ? " (or a larger --core-size)" : "";
+  const auto max_tets = static_cast<double>(kMaxMeshEntities);
+  if (!(e.tets <= max_tets)) {
+    throw UsageError(fmt::format(
+        "{}: --size {:g} would give about {:.3g} tets ({:g} per size^3 in an effective volume {:.4g}), more than "
+        "{:.3g}, the most a mesh file may hold; use --size >= {:.3g}{}",
+        what, h, e.tets, kTetsPerSizeCubed, e.effective_volume, max_tets, size_for(max_tets), also));
+  }
+  const MemoryLimit lim = resolve_memory_limit("");
+  if (lim.enforce && e.bytes > static_cast<double>(lim.bytes)) {
+    throw DataError("memory", fmt::format("{}: --size {:g} would give about {:.3g} tets, for which gmsh needs about {} "
+                                          "({:g} bytes per tet) but {} allows {}; use --size >= {:.3g}{}, a machine "
+                                          "with more memory, or set CORTEXFOLD_MEMORY_LIMIT",
+                                          what, h, e.tets, format_bytes(static_cast<size64_t>(e.bytes)),
+                                          kMeshBytesPerTet, lim.source, format_bytes(lim.bytes),
+                                          size_for(static_cast<double>(lim.bytes) / kMeshBytesPerTet), also));
+  }
+  fmt::print("predicted: about {:.3g} tets, gmsh memory about {}\n", e.tets,
+             format_bytes(static_cast<size64_t>(e.bytes)));
+}
+
 // Counts, volume, quality; then writes and reports time and memory.
 void report_and_write(const TetMesh& mesh, const CommonOptions& c, MeshFormat fmt_out, double reference_volume,
                       const char* reference_label, double mesh_seconds, std::chrono::steady_clock::time_point t_start) {
@@ -189,6 +218,7 @@ void run_ellipsoid(const EllipsoidOptions& o, const CLI::App& sub) {
                spec.grade_width);
   fmt::print("; algorithm {}; threads {}\n", o.common.algorithm,
              spec.threads > 0 ? std::to_string(spec.threads) : std::string("default"));
+  check_predicted_size(estimate_ellipsoid_mesh(spec), spec.h, o.graded, "mesh ellipsoid");
   std::fflush(stdout);
   const auto tm = std::chrono::steady_clock::now();
   const TetMesh mesh = generate_ellipsoid(spec);
@@ -220,6 +250,10 @@ void run_from_surface(const SurfaceOptions& o) {
              s.num_faces(),
              o.size > 0 ? fmt::format("surface remeshed at size {}", o.size) : std::string("surface triangles kept"),
              o.common.algorithm);
+  if (o.size > 0) {
+    check_predicted_size(estimate_surface_mesh(std::abs(enclosed_volume(s)), surface_area(s), o.size), o.size, false,
+                         o.surface);
+  }
   std::fflush(stdout);
   const auto tm = std::chrono::steady_clock::now();
   const TetMesh mesh = mesh_surface_interior(s, opt);

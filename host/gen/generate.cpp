@@ -290,6 +290,49 @@ void check_ellipsoid_spec(const EllipsoidSpec& s) {
   if (s.optimize < 0) bad(fmt::format("optimize must be >= 0 (got {})", s.optimize));
 }
 
+MeshSizeEstimate estimate_ellipsoid_mesh(const EllipsoidSpec& s) {
+  const double smallest = std::min({s.a, s.b, s.c});
+  const auto inner_volume = [&](double t) {  // volume deeper than t below the surface
+    return t >= smallest ? 0.0 : 4.0 / 3.0 * std::numbers::pi * (s.a - t) * (s.b - t) * (s.c - t);
+  };
+  const bool graded = s.h_core > s.h;
+  double veff = inner_volume(0);
+  if (graded) {
+    // Midpoint rule over depth: each layer [t0, t1] weighted by (h / h(t))^3.
+    const auto size_at = [&](double t) {
+      if (t <= s.fine_depth) return s.h;
+      if (t >= s.fine_depth + s.grade_width) return s.h_core;
+      return s.h + (s.h_core - s.h) * (t - s.fine_depth) / s.grade_width;
+    };
+    constexpr int kLayers = 2000;
+    veff = 0;
+    for (int i = 0; i < kLayers; ++i) {
+      const double t0 = smallest * i / kLayers, t1 = smallest * (i + 1) / kLayers;
+      const double r = s.h / size_at(0.5 * (t0 + t1));
+      veff += (inner_volume(t0) - inner_volume(t1)) * r * r * r;
+    }
+  }
+  // Knud Thomsen's approximation of the ellipsoid's area (within 1.1 %).
+  constexpr double p = 1.6075;
+  const double area = 4 * std::numbers::pi *
+                      std::pow((std::pow(s.a * s.b, p) + std::pow(s.a * s.c, p) + std::pow(s.b * s.c, p)) / 3, 1 / p);
+  MeshSizeEstimate e;
+  e.effective_volume = veff;
+  e.tets = kTetsPerSizeCubed * veff / (s.h * s.h * s.h);
+  e.bytes = kMeshBytesPerTet * e.tets;
+  e.surface_triangles = 2.3 * area / (s.h * s.h);
+  return e;
+}
+
+MeshSizeEstimate estimate_surface_mesh(double volume, double area, double h) {
+  MeshSizeEstimate e;
+  e.effective_volume = volume;
+  e.tets = kTetsPerSizeCubed * volume / (h * h * h);
+  e.bytes = kMeshBytesPerTet * e.tets;
+  e.surface_triangles = 2.3 * area / (h * h);
+  return e;
+}
+
 // gmsh's 3-D meshing with its terminal output captured when quiet; on failure the captured
 // text is handed to `captured` for the error message.
 static void generate_volume_mesh(bool quiet, std::string& captured) {

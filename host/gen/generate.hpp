@@ -32,6 +32,32 @@ struct EllipsoidSpec {
 /// tested), negative threads.
 void check_ellipsoid_spec(const EllipsoidSpec& spec);
 
+/// The size of a mesh predicted before gmsh runs, so that a request that would never finish or
+/// would exhaust memory is refused up front with the numbers (cortexfold mesh).
+///   tets   = kTetsPerSizeCubed x V_eff / h^3, V_eff = integral over the volume of (h / h(x))^3
+///            (= V for a uniform mesh). HXT measured 3.84-3.99 tets per h^3 (semi-axes 1, 0.8,
+///            0.65; h = 0.05 and 0.025), Delaunay ~4.6; a regular-tet packing 8.5. The lowest
+///            measured value (rounded down to 3.5) is used so that no mesh that fits is refused.
+///   bytes  = kMeshBytesPerTet x tets: gmsh's peak grew by 290 bytes per tet (HXT, 1 thread:
+///            85.7 MiB at 69 486 tets, 214.5 MiB at 535 302), rounded down to 250.
+///   surface_triangles = 2.3 x boundary area / h^2 (equilateral triangles of edge h).
+struct MeshSizeEstimate {
+  double tets = 0;
+  double bytes = 0;
+  double surface_triangles = 0;
+  double effective_volume = 0;  ///< V_eff, in the mesh's units^3
+};
+inline constexpr double kTetsPerSizeCubed = 3.5;
+inline constexpr double kMeshBytesPerTet = 250;
+
+/// Estimate for generate_ellipsoid(spec) (uniform or graded: h(x) from the depth below the
+/// surface, approximating the region deeper than t by the ellipsoid of semi-axes a-t, b-t, c-t).
+MeshSizeEstimate estimate_ellipsoid_mesh(const EllipsoidSpec& spec);
+
+/// Estimate for mesh_surface_interior at size h > 0 of a closed surface enclosing `volume` with
+/// area `area`.
+MeshSizeEstimate estimate_surface_mesh(double volume, double area, double h);
+
 /// Generates an ellipsoid tet mesh (validated, positive tets, no file_triangles).
 /// Geometry: OpenCASCADE unit sphere dilated by (a, b, c) about the origin, so the surface nodes
 /// lie on x^2/a^2 + y^2/b^2 + z^2/c^2 = 1 (to OCC precision). Nodes that gmsh leaves outside

@@ -77,8 +77,7 @@ TEST(ConvexHullRobust, RealSurfaceWithManyNearlyCoplanarPoints) {
     const Eigen::Index f = i % s.F.rows();
     double u = U(rng), v = U(rng);
     if (u + v > 1) u = 1 - u, v = 1 - v;
-    P.row(s.V.rows() + i) =
-        (1 - u - v) * s.V.row(s.F(f, 0)) + u * s.V.row(s.F(f, 1)) + v * s.V.row(s.F(f, 2));
+    P.row(s.V.rows() + i) = (1 - u - v) * s.V.row(s.F(f, 0)) + u * s.V.row(s.F(f, 1)) + v * s.V.row(s.F(f, 2));
   }
   // Also points on the hull's own triangles: exactly the nearly coplanar case.
   MatX3r Q(P.rows() + 20 * h0.F.rows(), 3);
@@ -87,8 +86,7 @@ TEST(ConvexHullRobust, RealSurfaceWithManyNearlyCoplanarPoints) {
     const Eigen::Index f = k % h0.F.rows();
     double u = U(rng), v = U(rng);
     if (u + v > 1) u = 1 - u, v = 1 - v;
-    Q.row(P.rows() + k) =
-        (1 - u - v) * s.V.row(h0.F(f, 0)) + u * s.V.row(h0.F(f, 1)) + v * s.V.row(h0.F(f, 2));
+    Q.row(P.rows() + k) = (1 - u - v) * s.V.row(h0.F(f, 0)) + u * s.V.row(h0.F(f, 1)) + v * s.V.row(h0.F(f, 2));
   }
   const ConvexHull h = convex_hull(Q);
   expect_valid_hull(Q, h, 1e-12);

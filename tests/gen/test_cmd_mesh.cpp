@@ -149,5 +149,40 @@ TEST(CmdMesh, FromSurfaceSelfIntersectingFerretIsDataError) {
   EXPECT_FALSE(fs::exists(d / "f.mesh"));
 }
 
+// Requests that would never finish are refused before gmsh starts, with the predicted count,
+// the bound and a size that fits: too many tets for a mesh file (exit 2), more memory than the
+// limit (exit 1, kind "memory"); the same for `mesh from-surface --size`.
+TEST(CmdMesh, HugeRequestsAreRefusedUpFrontWithTheNumbers) {
+  CF_REQUIRE_BINARY();
+  const fs::path d = test::scratch_dir("cmd_mesh_huge");
+  const std::string out = " -o '" + (d / "x.mesh").string() + "'";
+  const CmdResult r = run("mesh ellipsoid --axes 1,0.8,0.65 --size 0.001" + out, d);
+  EXPECT_EQ(r.code, 2) << r.out;
+  for (const char* key : {"--size 0.001 would give about 7.62e+09 tets", "more than 5e+08", "use --size >= 0.00248"})
+    EXPECT_NE(r.out.find(key), std::string::npos) << key << "\n" << r.out;
+  const CmdResult g = run("mesh ellipsoid --axes 1,0.8,0.65 --size 0.0001 --graded --core-size 0.1" + out, d);
+  EXPECT_EQ(g.code, 2) << g.out;
+  EXPECT_NE(g.out.find("--core-size"), std::string::npos) << g.out;
+  const std::string env = "env CORTEXFOLD_MEMORY_LIMIT=10M " + binary() + " ";
+  const CmdResult mem = [&] {
+    const fs::path log = d / "mem.txt";
+    const int status = std::system(
+        (env + "mesh ellipsoid --axes 1,0.8,0.65 --size 0.05" + out + " > '" + log.string() + "' 2>&1").c_str());
+    CmdResult c;
+    c.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    c.out = slurp(log);
+    return c;
+  }();
+  EXPECT_EQ(mem.code, 1) << mem.out;
+  for (const char* key : {"gmsh needs about", "CORTEXFOLD_MEMORY_LIMIT allows 10.0 MiB", "use --size >= 0.05"})
+    EXPECT_NE(mem.out.find(key), std::string::npos) << key << "\n" << mem.out;
+  const std::string surf = (test::test_data_dir() / "good" / "off_comments.off").string();
+  const CmdResult s = run("mesh from-surface '" + surf + "' --size 0.0001" + out, d);
+  EXPECT_EQ(s.code, 2) << s.out;
+  EXPECT_NE(s.out.find("off_comments.off: --size 0.0001 would give about"), std::string::npos) << s.out;
+  EXPECT_EQ(s.out.find("nodes:"), std::string::npos) << "must fail before meshing:\n" << s.out;
+  EXPECT_FALSE(fs::exists(d / "x.mesh"));
+}
+
 }  // namespace
 }  // namespace cf

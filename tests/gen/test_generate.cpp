@@ -229,5 +229,39 @@ TEST(GenerateEllipsoid, BadSpecsAreUsageErrorsNamingTheField) {
   expect_usage(s, "threads");
 }
 
+// The up-front size estimate (cortexfold mesh refuses from it) stays below the real count (so
+// no mesh that fits is refused) and within a factor 1.6 of it, uniform and graded.
+TEST(GenerateEllipsoid, SizeEstimateIsALowerBoundWithinAFactorOfTheRealCount) {
+  EllipsoidSpec u;
+  u.a = 1.0;
+  u.b = 0.8;
+  u.c = 0.65;
+  u.h = 0.08;
+  u.threads = 1;
+  EllipsoidSpec g = u;
+  g.h = 0.06;
+  g.h_core = 0.18;
+  g.fine_depth = 0.1;
+  g.grade_width = 0.15;
+  for (const EllipsoidSpec& s : {u, g}) {
+    const MeshSizeEstimate e = estimate_ellipsoid_mesh(s);
+    const double real = static_cast<double>(generate_ellipsoid(s).num_tets());
+    EXPECT_LE(e.tets, real) << "h " << s.h << " h_core " << s.h_core;
+    EXPECT_GE(e.tets, real / 1.6) << "h " << s.h << " h_core " << s.h_core;
+    EXPECT_NEAR(e.bytes, kMeshBytesPerTet * e.tets, 1e-9 * e.bytes);
+  }
+  // Uniform: V / h^3 scaling; graded below uniform at the same surface size.
+  EllipsoidSpec gu = g;
+  gu.h_core = 0;
+  EXPECT_LT(estimate_ellipsoid_mesh(g).tets, 0.7 * estimate_ellipsoid_mesh(gu).tets);
+  EXPECT_NEAR(estimate_ellipsoid_mesh(gu).effective_volume, 4.0 / 3.0 * std::numbers::pi * 0.52, 1e-12);
+  // The request: 1e10-ish tets at h = 0.001.
+  EllipsoidSpec tiny = u;
+  tiny.h = 0.001;
+  EXPECT_GT(estimate_ellipsoid_mesh(tiny).tets, 5e9);
+  const MeshSizeEstimate se = estimate_surface_mesh(2.0, 10.0, 0.1);
+  EXPECT_DOUBLE_EQ(se.tets, kTetsPerSizeCubed * 2.0 / 1e-3);
+}
+
 }  // namespace
 }  // namespace cf
