@@ -1,5 +1,7 @@
 #include "host/analysis/input_check.hpp"
 
+#include <fmt/format.h>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
@@ -184,13 +186,13 @@ SurfaceCheck check_surface(const SurfaceMesh& s, const SurfaceCheckOptions& opt)
     if (!(area[f] >= thresh)) {
       if (c.degenerate_faces == 0 && opt.refuse_degenerate)
         note(c, "degenerate-triangle",
-             "triangle " + std::to_string(f) + " has area " + std::to_string(area[f]) + " < " +
-                 std::to_string(opt.degenerate_rel) + " x mean area");
+             fmt::format("triangle {} has area {:g} < {:g} x mean area {:g}", f, area[f], opt.degenerate_rel,
+                         total / nf));
       ++c.degenerate_faces;
     }
   if (c.nonfinite_vertices == 0 && !(vol > 0))
     note(c, "inverted-surface",
-         "the enclosed signed volume is " + std::to_string(vol) +
+         fmt::format("the enclosed signed volume is {:g}", vol) +
              " <= 0: triangles are ordered clockwise seen from outside (swap two indices of every "
              "triangle)");
   return c;

@@ -72,8 +72,10 @@ void info_surface(const std::string& path) {
   std::string problem = check_closed_oriented_manifold(s);
   const index_t comps = count_components(s);
   if (problem.empty()) {
-    fmt::print("closed oriented manifold: yes; components: {}\n", comps);
-    fmt::print("area: {:.10g}  enclosed volume: {:.10g}\n", surface_area(s), enclosed_volume(s));
+    const real_t vol = enclosed_volume(s);
+    fmt::print("closed oriented manifold: yes; components: {}{}\n", comps,
+               vol < 0 ? " (oriented inward: the enclosed volume is negative; reverse the triangles)" : "");
+    fmt::print("area: {:.10g}  enclosed volume: {:.10g}\n", surface_area(s), vol);
   } else {
     fmt::print("closed oriented manifold: NO ({}); components: {}\n", problem, comps);
     fmt::print("area: {:.10g}\n", surface_area(s));

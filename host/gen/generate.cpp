@@ -430,6 +430,20 @@ TetMesh mesh_surface_interior(const SurfaceMesh& s, const SurfaceMeshingOptions&
   if (const std::string bad = check_closed_oriented_manifold(s); !bad.empty())
     throw_data_error("not-closed", src, 0,
                      bad + "; meshing the interior needs a closed, consistently oriented surface");
+  // Two failures gmsh would report as a self-intersection: several closed pieces (one volume
+  // needs one boundary) and an inward orientation (a consistently oriented surface whose
+  // enclosed volume is negative).
+  if (const index_t comps = count_components(s); comps > 1)
+    throw_data_error("components", src, 0,
+                     fmt::format("the surface has {} separate connected components; meshing the interior needs one "
+                                 "closed surface: split it into one file per component and mesh each",
+                                 comps));
+  if (const real_t vol = enclosed_volume(s); !(vol > 0))
+    throw_data_error("inward-oriented", src, 0,
+                     fmt::format("the surface is oriented inward (enclosed volume {:g} <= 0: its triangles are "
+                                 "clockwise seen from outside); reverse the orientation (swap two indices of every "
+                                 "triangle) and retry",
+                                 vol));
   if (opt.algorithm3d != 10 && opt.algorithm3d != 1)
     throw UsageError(fmt::format("unknown 3-D algorithm {} (use 10 = HXT or 1 = Delaunay)", opt.algorithm3d));
   if (!std::isfinite(opt.h)) throw UsageError("surface meshing: element size h must be finite");

@@ -21,6 +21,27 @@ namespace cf::io_detail {
 
 std::string read_whole_file(const std::string& path) { return read_input_file(path); }
 
+std::string_view strip_bom(std::string_view data) {
+  if (data.size() >= 3 && data.substr(0, 3) == "\xEF\xBB\xBF") data.remove_prefix(3);
+  return data;
+}
+
+std::string_view line_text(std::string_view data, const std::string& file) {
+  data = strip_bom(data);
+  // Only a text file (no control byte but whitespace) is diagnosed; binary garbage with a CR
+  // byte gets its format's own message.
+  const bool text = std::none_of(data.begin(), data.end(), [](char ch) {
+    const auto u = static_cast<unsigned char>(ch);
+    return (u < 32 && u != '\t' && u != '\r' && u != '\v' && u != '\f') || u == 127;
+  });
+  if (text && data.find('\n') == std::string_view::npos && data.find('\r') != std::string_view::npos) {
+    throw_data_error("bad-format", file, 1,
+                     "the lines end with CR alone (classic Mac OS line ends; no LF in the file), so the whole file "
+                     "reads as one line; convert the line ends to LF (e.g. tr '\\r' '\\n' < in > out)");
+  }
+  return data;
+}
+
 std::string to_lower(std::string_view s) {
   std::string r(s);
   for (char& c : r) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -94,8 +115,7 @@ bool TokenReader::next(std::string_view& tok) {
 }
 
 // ------------------------------------------------------------------ numbers
-namespace {
-std::string quoted(std::string_view tok) {
+std::string printable(std::string_view tok) {
   constexpr std::size_t kShow = 40;
   std::string s;
   for (char c : tok.substr(0, kShow)) {
@@ -111,6 +131,9 @@ std::string quoted(std::string_view tok) {
   if (tok.size() > kShow) s += "...";
   return "'" + s + "'";
 }
+
+namespace {
+std::string quoted(std::string_view tok) { return printable(tok); }
 }  // namespace
 
 double parse_double(std::string_view tok, const std::string& file, long line, std::string_view what) {
@@ -473,7 +496,9 @@ class XmlParser {
 };
 }  // namespace
 
-XmlElement parse_xml(std::string_view data, const std::string& file) { return XmlParser(data, file).parse_document(); }
+XmlElement parse_xml(std::string_view data, const std::string& file) {
+  return XmlParser(strip_bom(data), file).parse_document();
+}
 
 // ------------------------------------------------------------------ triangles
 MatX3i drop_interface_triangles(const MatX4i& tets, const std::vector<std::array<index_t, 3>>& tris) {

@@ -30,6 +30,19 @@ std::string read_whole_file(const std::string& path);
 /// named 0-based). `faces_word` says what the format calls its triangles ("facets").
 void check_surface_read(const SurfaceMesh& s, const std::string& path, std::string_view faces_word = "triangles");
 
+/// `data` without a leading UTF-8 byte-order mark (EF BB BF), which some editors write at the
+/// start of text files; every text format reader (and XML) accepts one.
+std::string_view strip_bom(std::string_view data);
+
+/// Text of a line-based format: strip_bom, then refuses (kind "bad-format", file:1) a text file
+/// (no control bytes but whitespace) whose lines end with CR alone (classic Mac OS): with no LF anywhere the whole file would be
+/// one line, and the count errors that follow would not say why.
+std::string_view line_text(std::string_view data, const std::string& file);
+
+/// A token or line for a message: at most 40 characters, bytes outside printable ASCII as
+/// \xNN (a binary file's bytes are never printed raw), in single quotes.
+std::string printable(std::string_view tok);
+
 /// Lowercase copy of an extension-like string.
 std::string to_lower(std::string_view s);
 

@@ -24,8 +24,8 @@ MeshFormat detect_mesh_format(const std::string& path) {
     // Medit files start with the keyword MeshVersionFormatted (after optional '#' comments);
     // Netgen neutral files start with the node count.
     // The first 4 KiB decide (the keyword comes first, after comments).
-    const std::string data = read_input_file(path, "mesh file", 4096);
-    io_detail::TokenReader tr(data, path, '#');
+    const std::string head = read_input_file(path, "mesh file", 4096);
+    io_detail::TokenReader tr(io_detail::strip_bom(head), path, '#');
     std::string_view tok;
     if (tr.next(tok) && io_detail::to_lower(tok) == "meshversionformatted") return MeshFormat::Medit;
     return MeshFormat::Netgen;
@@ -44,7 +44,9 @@ namespace io_detail {
 TetMesh read_tet_mesh_with_info(const std::string& path, MeshFormat fmt, MeshSourceInfo& info) {
   check_input_file(path, "mesh file");  // before the extension: "/dev/zero is a character device"
   if (fmt == MeshFormat::Auto) fmt = detect_mesh_format(path);
-  const std::string data = read_whole_file(path);
+  const std::string file = read_whole_file(path);
+  // VTU is XML (parse_xml strips a byte-order mark); the others are line-based text.
+  const std::string_view data = fmt == MeshFormat::Vtu ? std::string_view(file) : line_text(file, path);
   switch (fmt) {
     case MeshFormat::Netgen:
       return parse_netgen(data, path, info);

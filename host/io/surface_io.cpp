@@ -58,8 +58,8 @@ namespace {
 
 // ------------------------------------------------------------------------------- OFF
 SurfaceMesh read_off(const std::string& path) {
-  const std::string data = io_detail::read_whole_file(path);
-  LineReader lr(data, path, '#');
+  const std::string file = io_detail::read_whole_file(path);
+  LineReader lr(io_detail::line_text(file, path), path, '#');
   if (!lr.next_line()) throw_data_error("empty", path, 1, "the file is empty; expected 'OFF'");
   std::vector<std::string_view> counts;
   if (lr.tokens()[0] != "OFF") {
@@ -197,8 +197,18 @@ SurfaceMesh read_stl(const std::string& path) {
   const std::string data = io_detail::read_whole_file(path);
   if (data.empty()) throw_data_error("empty", path, 1, "the file is empty");
   std::vector<std::array<double, 3>> corners;
-  std::size_t first = data.find_first_not_of(" \t\r\n");
-  const bool ascii_header = first != std::string::npos && data.compare(first, 5, "solid") == 0;
+  const std::string_view text = io_detail::strip_bom(data);
+  std::size_t first = text.find_first_not_of(" \t\r\n");
+  bool ascii_header = first != std::string::npos && text.compare(first, 5, "solid") == 0;
+  // Binary STL headers may start with "solid" too: a file that holds a NUL or another control
+  // byte (never in an ASCII STL) is binary, whatever its first word; the size formula
+  // 84 + 50 n then decides between a valid and a truncated file.
+  const bool binary_bytes = std::any_of(data.begin(), data.end(), [](char ch) {
+    const auto u = static_cast<unsigned char>(ch);
+    return u < 32 && u != '\t' && u != '\n' && u != '\r' && u != '\v' && u != '\f';
+  });
+  const bool solid_header = ascii_header;
+  if (binary_bytes) ascii_header = false;
   if (data.size() >= 84) {
     std::uint32_t n = 0;
     std::memcpy(&n, data.data() + 80, 4);
@@ -228,9 +238,12 @@ SurfaceMesh read_stl(const std::string& path) {
     }
     if (!ascii_header) {
       throw_data_error(84 + 50ull * n > data.size() ? "truncated" : "trailing-garbage", path, 0,
-                       "binary STL header declares " + std::to_string(n) +
-                           " triangles = " + std::to_string(84 + 50ull * n) + " bytes, but the file has " +
-                           std::to_string(data.size()) + " bytes; the file is truncated or corrupt");
+                       std::string(solid_header ? "binary STL (its header starts with 'solid', but the file holds "
+                                                  "binary bytes): the "
+                                                : "binary STL ") +
+                           "header declares " + std::to_string(n) + " triangles = " + std::to_string(84 + 50ull * n) +
+                           " bytes, but the file has " + std::to_string(data.size()) +
+                           " bytes; the file is truncated or corrupt");
     }
   }
   if (!ascii_header) {
@@ -238,7 +251,7 @@ SurfaceMesh read_stl(const std::string& path) {
         "bad-format", path, 0,
         "neither an ASCII STL (starting with 'solid') nor a binary STL (at least 84 bytes); is this an STL file?");
   }
-  LineReader lr(data, path);
+  LineReader lr(io_detail::line_text(data, path), path);
   lr.next_line();  // "solid [name]"
   enum { kFacet, kLoop, kVertex, kEndLoop, kEndFacet } state = kFacet;
   int nvert = 0;
@@ -247,9 +260,8 @@ SurfaceMesh read_stl(const std::string& path) {
     const auto& t = lr.tokens();
     const std::string kw = io_detail::to_lower(t[0]);
     auto bad = [&](const char* expected) {
-      throw_data_error(
-          "bad-format", path, lr.line(),
-          "expected '" + std::string(expected) + "', found '" + std::string(lr.raw_line().substr(0, 40)) + "'");
+      throw_data_error("bad-format", path, lr.line(),
+                       "expected '" + std::string(expected) + "', found " + io_detail::printable(lr.raw_line()));
     };
     if (ended) {
       throw_data_error("trailing-garbage", path, lr.line(), "content after 'endsolid'; remove it");
@@ -421,8 +433,9 @@ class PlyBody {
 };
 
 SurfaceMesh read_ply_impl(const std::string& path, std::vector<SurfaceTexture>* textures) {
-  const std::string data = io_detail::read_whole_file(path);
-  if (data.empty()) throw_data_error("empty", path, 1, "the file is empty; expected 'ply'");
+  const std::string file = io_detail::read_whole_file(path);
+  if (file.empty()) throw_data_error("empty", path, 1, "the file is empty; expected 'ply'");
+  const std::string_view data = io_detail::line_text(file, path);
   // Header: text lines up to "end_header".
   LineReader lr(data, path);
   lr.next_line();
@@ -481,7 +494,7 @@ SurfaceMesh read_ply_impl(const std::string& path, std::vector<SurfaceTexture>* 
   }
   if (body_start == std::string::npos) throw_data_error("truncated", path, lr.line(), "the header has no 'end_header'");
   if (format < 0) throw_data_error("bad-format", path, lr.line(), "the header has no 'format' line");
-  PlyBody body(path, std::string_view(data).substr(body_start), body_line, format);
+  PlyBody body(path, data.substr(body_start), body_line, format);
 
   SurfaceMesh s;
   s.source = path;

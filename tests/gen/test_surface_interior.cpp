@@ -135,5 +135,31 @@ TEST(MeshSurfaceInterior, BadSurfacesAreDataErrors) {
   expect_kind(tiny, "empty");
 }
 
+// An inward surface and two separate surfaces are named as such before gmsh runs (gmsh would
+// report a self-intersection for both).
+TEST(MeshSurfaceInterior, InwardAndSeveralComponentsAreNamed) {
+  const SurfaceMesh good = sphere_surface();
+  const auto expect_kind = [](const SurfaceMesh& s, const std::string& kind, const std::string& fragment) {
+    try {
+      mesh_surface_interior(s, 0.0);
+      ADD_FAILURE() << "no error, expected " << kind;
+    } catch (const DataError& e) {
+      EXPECT_EQ(e.kind(), kind) << e.what();
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+      EXPECT_EQ(std::string(e.what()).find("intersect"), std::string::npos) << e.what();
+    }
+  };
+  SurfaceMesh inward = good;
+  for (index_t f = 0; f < inward.num_faces(); ++f) std::swap(inward.F(f, 1), inward.F(f, 2));
+  expect_kind(inward, "inward-oriented", "oriented inward");
+  SurfaceMesh two = good;
+  const index_t nv = good.num_vertices(), nf = good.num_faces();
+  two.V.conservativeResize(2 * nv, 3);
+  two.F.conservativeResize(2 * nf, 3);
+  for (index_t v = 0; v < nv; ++v) two.V.row(nv + v) = good.V.row(v) + Eigen::RowVector3d(5, 0, 0);
+  for (index_t f = 0; f < nf; ++f) two.F.row(nf + f) = good.F.row(f).array() + nv;
+  expect_kind(two, "components", "2 separate connected components");
+}
+
 }  // namespace
 }  // namespace cf
