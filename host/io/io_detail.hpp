@@ -35,8 +35,8 @@ void check_surface_read(const SurfaceMesh& s, const std::string& path, std::stri
 std::string_view strip_bom(std::string_view data);
 
 /// Text of a line-based format: strip_bom, then refuses (kind "bad-format", file:1) a text file
-/// (no control bytes but whitespace) whose lines end with CR alone (classic Mac OS): with no LF anywhere the whole file would be
-/// one line, and the count errors that follow would not say why.
+/// (no control bytes but whitespace) whose lines end with CR alone (classic Mac OS): with no LF anywhere the whole file
+/// would be one line, and the count errors that follow would not say why.
 std::string_view line_text(std::string_view data, const std::string& file);
 
 /// A token or line for a message: at most 40 characters, bytes outside printable ASCII as

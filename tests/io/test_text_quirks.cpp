@@ -36,8 +36,8 @@ fs::path with_bom(const fs::path& src, const fs::path& dir) {
 TEST(TextQuirks, ByteOrderMarkIsAcceptedByEveryTextReader) {
   const fs::path dir = test::scratch_dir("io_bom");
   const fs::path good = test::io_test_data_dir() / "good";
-  for (const char* name : {"netgen_crlf.mesh", "medit_crlf.mesh", "gmsh_box_v22.msh", "gmsh_box_v41.msh",
-                           "vtu_vtk_style_base64.vtu"}) {
+  for (const char* name :
+       {"netgen_crlf.mesh", "medit_crlf.mesh", "gmsh_box_v22.msh", "gmsh_box_v41.msh", "vtu_vtk_style_base64.vtu"}) {
     SCOPED_TRACE(name);
     const TetMesh a = load_tet_mesh((good / name).string());
     const TetMesh b = load_tet_mesh(with_bom(good / name, dir).string());
