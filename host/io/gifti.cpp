@@ -7,6 +7,8 @@
 // not applied (as nibabel's agg_data does not). Written: Base64Binary, LittleEndian,
 // RowMajorOrder; base64 is hand-written (io_detail) because no base64 library is among the
 // dependencies.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -61,7 +63,16 @@ std::string trim(const std::string& s) {
   return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
 }
 
-GiftiArray decode_array(const XmlElement& da, const std::string& file) {
+// Running total of what the arrays decoded so far hold (the payload plus its values as doubles),
+// checked against reader_memory_limit before each array is decoded, so that a small compressed
+// file whose Dim attributes honestly declare gigabytes (a decompression bomb) is refused before
+// it is inflated.
+struct DecodeBudget {
+  io_detail::ReaderMemoryLimit limit = io_detail::reader_memory_limit();
+  double used = 0;
+};
+
+GiftiArray decode_array(const XmlElement& da, const std::string& file, DecodeBudget& budget) {
   GiftiArray g;
   g.line = da.line;
   auto need = [&](const char* key) -> const std::string& {
@@ -134,6 +145,15 @@ GiftiArray decode_array(const XmlElement& da, const std::string& file) {
                      "or wb_command -gifti-convert BASE64_BINARY)");
   }
   const std::size_t want = n * io_detail::scalar_size(g.type);
+  budget.used += static_cast<double>(want) + 8.0 * static_cast<double>(n);
+  if (budget.limit.bytes > 0 && budget.used > budget.limit.bytes) {
+    throw_data_error(
+        "memory", file, da.line,
+        fmt::format("DataArray '{}' ({} values of {}) would bring the decoded arrays to {:.4g} MiB, more "
+                    "than {} allows ({:.4g} MiB); the Dim attributes are wrong or the file is a "
+                    "decompression bomb (set CORTEXFOLD_MEMORY_LIMIT to raise the bound)",
+                    g.intent, n, dt, budget.used / 1048576.0, budget.limit.source, budget.limit.bytes / 1048576.0));
+  }
   if (enc == "Base64Binary") {
     g.bytes = io_detail::base64_decode(data->text, file, data->text_line);
   } else if (enc == "GZipBase64Binary") {
@@ -163,7 +183,8 @@ std::vector<GiftiArray> read_arrays(const std::string& path) {
   if (root.name != "GIFTI")
     throw_data_error("bad-format", path, root.line, "root element is <" + root.name + ">, expected <GIFTI>");
   std::vector<GiftiArray> arrays;
-  for (const XmlElement* da : root.children_named("DataArray")) arrays.push_back(decode_array(*da, path));
+  DecodeBudget budget;
+  for (const XmlElement* da : root.children_named("DataArray")) arrays.push_back(decode_array(*da, path, budget));
   if (const std::string* nda = root.attr("NumberOfDataArrays")) {
     const long long declared = io_detail::parse_int(*nda, path, root.line, "NumberOfDataArrays");
     if (declared != static_cast<long long>(arrays.size())) {

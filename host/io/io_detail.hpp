@@ -136,6 +136,17 @@ void check_count(long long n, const std::string& file, long line, std::string_vi
 std::string base64_encode(const void* data, std::size_t n);
 std::string base64_decode(std::string_view text, const std::string& file, long line);
 
+/// Bytes a reader may allocate for decoded (e.g. decompressed) data, with where the number comes
+/// from: $CORTEXFOLD_MEMORY_LIMIT when set (bytes with an optional K/M/G/T binary suffix, as
+/// for `simulate --memory-limit`; "off": no bound), else MemAvailable of /proc/meminfo; 0 when
+/// unknown (no bound). Read here because host/io sits below host/sim, whose run check parses the
+/// same variable.
+struct ReaderMemoryLimit {
+  double bytes = 0;
+  std::string source;
+};
+ReaderMemoryLimit reader_memory_limit();
+
 /// zlib/gzip inflate (GIFTI GZipBase64Binary). `expected` is the exact decompressed size.
 std::string inflate_exact(std::string_view compressed, std::size_t expected, const std::string& file, long line);
 
