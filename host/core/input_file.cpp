@@ -40,7 +40,8 @@ const char* file_type_name(mode_t m) {
 
 void check_input_file(const std::string& path, std::string_view what) {
   struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) refuse_errno(path, what, errno);
+  // A path that cannot be stat'ed is left to the caller's open, whose message names it.
+  if (::stat(path.c_str(), &st) != 0) return;
   if (!S_ISREG(st.st_mode)) refuse_type(path, what, st.st_mode);
 }
 

@@ -9,7 +9,8 @@
 
 namespace cf {
 
-/// Throws IoError unless `path` names an existing regular file (symbolic links are followed).
+/// Throws IoError when `path` exists but is not a regular file (symbolic links are followed); a
+/// path that does not exist or cannot be stat'ed passes, for the caller's open to report.
 /// `what` is the role of the file in the message ("mesh", "config file", ...). Used where a
 /// library opens the file itself (HDF5, toml++); read_input_file does the same check on the
 /// open descriptor.
