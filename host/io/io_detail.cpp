@@ -15,20 +15,30 @@
 #include <tuple>
 #include <type_traits>
 
+#include "host/core/input_file.hpp"
+
 namespace cf::io_detail {
 
-std::string read_whole_file(const std::string& path) {
-  std::ifstream is(path, std::ios::binary);
-  if (!is) {
-    throw IoError(path + ": cannot open for reading (" + std::strerror(errno) +
-                  "); check the path and its permissions");
+std::string read_whole_file(const std::string& path) { return read_input_file(path); }
+
+std::string_view strip_bom(std::string_view data) {
+  if (data.size() >= 3 && data.substr(0, 3) == "\xEF\xBB\xBF") data.remove_prefix(3);
+  return data;
+}
+
+std::string_view line_text(std::string_view data, const std::string& file) {
+  data = strip_bom(data);
+  // Only a text file (no control byte but whitespace) is diagnosed; binary garbage with a CR
+  // byte gets its format's own message.
+  const bool text = std::none_of(data.begin(), data.end(), [](char ch) {
+    const auto u = static_cast<unsigned char>(ch);
+    return (u < 32 && u != '\t' && u != '\r' && u != '\v' && u != '\f') || u == 127;
+  });
+  if (text && data.find('\n') == std::string_view::npos && data.find('\r') != std::string_view::npos) {
+    throw_data_error("bad-format", file, 1,
+                     "the lines end with CR alone (classic Mac OS line ends; no LF in the file), so the whole file "
+                     "reads as one line; convert the line ends to LF (e.g. tr '\\r' '\\n' < in > out)");
   }
-  is.seekg(0, std::ios::end);
-  std::streamoff n = is.tellg();
-  if (n < 0) throw IoError(path + ": cannot determine the file size (is it a regular file?)");
-  std::string data(static_cast<std::size_t>(n), '\0');
-  is.seekg(0, std::ios::beg);
-  if (n > 0 && !is.read(data.data(), n)) throw IoError(path + ": read failed");
   return data;
 }
 
@@ -105,8 +115,7 @@ bool TokenReader::next(std::string_view& tok) {
 }
 
 // ------------------------------------------------------------------ numbers
-namespace {
-std::string quoted(std::string_view tok) {
+std::string printable(std::string_view tok) {
   constexpr std::size_t kShow = 40;
   std::string s;
   for (char c : tok.substr(0, kShow)) {
@@ -122,6 +131,9 @@ std::string quoted(std::string_view tok) {
   if (tok.size() > kShow) s += "...";
   return "'" + s + "'";
 }
+
+namespace {
+std::string quoted(std::string_view tok) { return printable(tok); }
 }  // namespace
 
 double parse_double(std::string_view tok, const std::string& file, long line, std::string_view what) {
@@ -262,6 +274,45 @@ std::string base64_decode(std::string_view text, const std::string& file, long l
     }
   }
   return out;
+}
+
+ReaderMemoryLimit reader_memory_limit() {
+  ReaderMemoryLimit m;
+  if (const char* env = std::getenv("CORTEXFOLD_MEMORY_LIMIT"); env && *env) {
+    const std::string v = env;
+    if (v == "off") return m;
+    char* end = nullptr;
+    const double x = std::strtod(v.c_str(), &end);
+    const std::string suffix = end ? std::string(end) : std::string();
+    double mult = 1;
+    if (suffix == "K" || suffix == "k")
+      mult = 1024.0;
+    else if (suffix == "M" || suffix == "m")
+      mult = 1024.0 * 1024;
+    else if (suffix == "G" || suffix == "g")
+      mult = 1024.0 * 1024 * 1024;
+    else if (suffix == "T" || suffix == "t")
+      mult = 1024.0 * 1024 * 1024 * 1024;
+    else if (!suffix.empty())
+      return m;  // malformed: the run's own check reports it with the option's name
+    if (std::isfinite(x) && x > 0) {
+      m.bytes = x * mult;
+      m.source = "CORTEXFOLD_MEMORY_LIMIT";
+    }
+    return m;
+  }
+  std::ifstream is("/proc/meminfo");
+  std::string line;
+  while (std::getline(is, line)) {
+    if (line.rfind("MemAvailable:", 0) != 0) continue;
+    const double kb = std::strtod(line.c_str() + 13, nullptr);
+    if (kb > 0) {
+      m.bytes = kb * 1024;
+      m.source = "MemAvailable in /proc/meminfo";
+    }
+    break;
+  }
+  return m;
 }
 
 std::string inflate_exact(std::string_view compressed, std::size_t expected, const std::string& file, long line) {
@@ -484,7 +535,9 @@ class XmlParser {
 };
 }  // namespace
 
-XmlElement parse_xml(std::string_view data, const std::string& file) { return XmlParser(data, file).parse_document(); }
+XmlElement parse_xml(std::string_view data, const std::string& file) {
+  return XmlParser(strip_bom(data), file).parse_document();
+}
 
 // ------------------------------------------------------------------ triangles
 MatX3i drop_interface_triangles(const MatX4i& tets, const std::vector<std::array<index_t, 3>>& tris) {

@@ -15,12 +15,33 @@
 #include "host/core/error.hpp"
 #include "host/io/mesh_io.hpp"
 #include "host/mesh/mesh_source_info.hpp"
+#include "host/mesh/surface_mesh.hpp"
 #include "host/mesh/tet_mesh.hpp"
 
 namespace cf::io_detail {
 
-/// The whole file as bytes. Throws IoError naming the path when it cannot be opened/read.
+/// The whole file as bytes (read_input_file: regular files only). Throws IoError naming the
+/// path when it is not a regular file or cannot be opened/read.
 std::string read_whole_file(const std::string& path);
+
+/// Checks every surface reader's result before it is returned: at least one vertex and one
+/// triangle (kind "empty": 0 facets / 0 vertices would crash every later step) and coordinates
+/// inside the accepted range (kind "coordinate-range", host/mesh/coordinate_range.hpp; vertices
+/// named 0-based). `faces_word` says what the format calls its triangles ("facets").
+void check_surface_read(const SurfaceMesh& s, const std::string& path, std::string_view faces_word = "triangles");
+
+/// `data` without a leading UTF-8 byte-order mark (EF BB BF), which some editors write at the
+/// start of text files; every text format reader (and XML) accepts one.
+std::string_view strip_bom(std::string_view data);
+
+/// Text of a line-based format: strip_bom, then refuses (kind "bad-format", file:1) a text file
+/// (no control bytes but whitespace) whose lines end with CR alone (classic Mac OS): with no LF anywhere the whole file
+/// would be one line, and the count errors that follow would not say why.
+std::string_view line_text(std::string_view data, const std::string& file);
+
+/// A token or line for a message: at most 40 characters, bytes outside printable ASCII as
+/// \xNN (a binary file's bytes are never printed raw), in single quotes.
+std::string printable(std::string_view tok);
 
 /// Lowercase copy of an extension-like string.
 std::string to_lower(std::string_view s);
@@ -114,6 +135,17 @@ void check_count(long long n, const std::string& file, long line, std::string_vi
 /// DataError "bad-format" (file:line) on any other character outside the alphabet.
 std::string base64_encode(const void* data, std::size_t n);
 std::string base64_decode(std::string_view text, const std::string& file, long line);
+
+/// Bytes a reader may allocate for decoded (e.g. decompressed) data, with where the number comes
+/// from: $CORTEXFOLD_MEMORY_LIMIT when set (bytes with an optional K/M/G/T binary suffix, as
+/// for `simulate --memory-limit`; "off": no bound), else MemAvailable of /proc/meminfo; 0 when
+/// unknown (no bound). Read here because host/io sits below host/sim, whose run check parses the
+/// same variable.
+struct ReaderMemoryLimit {
+  double bytes = 0;
+  std::string source;
+};
+ReaderMemoryLimit reader_memory_limit();
 
 /// zlib/gzip inflate (GIFTI GZipBase64Binary). `expected` is the exact decompressed size.
 std::string inflate_exact(std::string_view compressed, std::size_t expected, const std::string& file, long line);
