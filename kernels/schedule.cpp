@@ -7,18 +7,8 @@
 namespace cf {
 
 const char* scatter_variant_name(ScatterVariant v) {
-  switch (v) {
-    case ScatterVariant::BlockColoured:
-      return "block";
-    case ScatterVariant::ElementColoured:
-      return "element";
-    case ScatterVariant::Atomic:
-      return "atomic";
-    case ScatterVariant::ThreadBuffers:
-      return "thread-buffers";
-    case ScatterVariant::Serial:
-      return "serial";
-  }
+  for (const ScatterVariantInfo& i : kScatterVariants)
+    if (i.variant == v) return i.name;
   return "?";
 }
 
@@ -34,14 +24,18 @@ ScatterMode scatter_mode(ScatterVariant v) {
 }
 
 bool parse_scatter_variant(const std::string& s, ScatterVariant* out) {
-  for (ScatterVariant v : {ScatterVariant::BlockColoured, ScatterVariant::ElementColoured, ScatterVariant::Atomic,
-                           ScatterVariant::ThreadBuffers, ScatterVariant::Serial}) {
-    if (s == scatter_variant_name(v)) {
-      *out = v;
+  for (const ScatterVariantInfo& i : kScatterVariants)
+    if (s == i.name) {
+      *out = i.variant;
       return true;
     }
-  }
   return false;
+}
+
+std::string scatter_variant_names() {
+  std::string names;
+  for (const ScatterVariantInfo& i : kScatterVariants) names += (names.empty() ? "" : ", ") + std::string(i.name);
+  return names;
 }
 
 namespace {

@@ -15,6 +15,7 @@
 //   block_begin   #B+1   block b covers schedule positions [block_begin[b], block_begin[b+1])
 //   colour_begin  #C+1   colour c holds blocks colour_blocks[colour_begin[c] .. colour_begin[c+1])
 //   colour_blocks #B     block ids grouped by colour, ascending within a colour
+#include <array>
 #include <string>
 #include <vector>
 
@@ -38,9 +39,23 @@ enum class ScatterVariant {
 enum class ScatterMode { Direct, Atomic, ThreadBuffers };
 ScatterMode scatter_mode(ScatterVariant v);
 
+/// The scatter choices by name (config key solver.scatter, bench_solver --variants): the one
+/// list that the names, the parser and the config's error message come from.
+struct ScatterVariantInfo {
+  ScatterVariant variant;
+  const char* name;
+};
+inline constexpr std::array<ScatterVariantInfo, 5> kScatterVariants{{{ScatterVariant::BlockColoured, "block"},
+                                                                     {ScatterVariant::ElementColoured, "element"},
+                                                                     {ScatterVariant::Atomic, "atomic"},
+                                                                     {ScatterVariant::ThreadBuffers, "thread-buffers"},
+                                                                     {ScatterVariant::Serial, "serial"}}};
+
 const char* scatter_variant_name(ScatterVariant v);
-/// Parses "block", "element", "atomic", "thread-buffers", "serial"; returns false if unknown.
+/// Parses one of the kScatterVariants names; returns false if unknown.
 bool parse_scatter_variant(const std::string& s, ScatterVariant* out);
+/// "block, element, atomic, thread-buffers, serial".
+std::string scatter_variant_names();
 
 struct ElemSchedule {
   std::vector<index_t> perm;

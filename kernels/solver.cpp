@@ -170,6 +170,13 @@ bool cpu_has_avx2() {
   return __builtin_cpu_supports("avx2");
 }
 
+}  // namespace
+
+// A named namespace, not an anonymous one: GrowthSolver::StepContext holds an ElemKernels, and
+// GCC rejects a class member of internal-linkage type when this file is part of a unity build
+// (-Wsubobject-linkage; the ASan and fuzz presets build unity).
+namespace solver_detail {
+
 /// One batch of the volume / force kernel (elem_kernels.inl), one signature for every ISA,
 /// scatter mode and law.
 using VolumesBatchFn = void (*)(const ElemArrays&, const real_t* x, index_t e0, index_t nb, const ElemPhysics&,
@@ -227,7 +234,8 @@ class PhaseClock {
   PhaseTimes* acc_;
   double last_ = 0;
 };
-}  // namespace
+}  // namespace solver_detail
+using namespace solver_detail;
 
 // ------------------------------------------------------------------ the step
 

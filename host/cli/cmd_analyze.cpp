@@ -83,9 +83,8 @@ void run(const AnalyzeArgs& a) {
     for (Eigen::Index i = 0; i < surf.V.rows(); ++i) surf.V.row(i) = (Minv * surf.V.row(i).transpose()).transpose();
     const real_t T = a.smooth_time_given ? a.smooth_time : default_smoothing_time(surface_area(surf));
     if (h5::has_snapshot_analysis(f, s)) {
-      const std::string stale =
-          h5::stale_snapshot_analysis_reason(f, s, analysis::to_string(opt.texture), T,
-                                             analysis::to_string(opt.mass), opt.eigen.num_pairs, mapped_back);
+      const std::string stale = h5::stale_snapshot_analysis_reason(
+          f, s, analysis::to_string(opt.texture), T, analysis::to_string(opt.mass), opt.eigen.num_pairs, mapped_back);
       if (stale.empty()) {
         fmt::print("step {}: already analysed, kept\n", s);
         ++kept;

@@ -217,8 +217,8 @@ SnapshotAnalysisRecord read_snapshot_analysis(const File& f, std::int64_t step) 
   SnapshotAnalysisRecord r;
   r.step = step;
   const std::string status = f.attr_string(g, "status");
-  for (const auto& [prefix, kind] : {std::pair{kRefusedPrefix, RefusalKind::Input},
-                                      std::pair{kNumericalPrefix, RefusalKind::Numerical}})
+  for (const auto& [prefix, kind] :
+       {std::pair{kRefusedPrefix, RefusalKind::Input}, std::pair{kNumericalPrefix, RefusalKind::Numerical}})
     if (status.rfind(prefix, 0) == 0 && !f.exists(g + "/textures")) {
       r.refused = status.substr(std::string(prefix).size());
       r.refusal_kind = kind;

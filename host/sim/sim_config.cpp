@@ -29,7 +29,7 @@ struct Entry {
   // strings: get/set through these
   std::function<std::string(const SimConfig&)> get_str;
   std::function<bool(SimConfig&, const std::string&)> set_str;
-  const char* allowed = "";  // strings: the accepted values, for messages
+  std::string allowed;  // strings: the accepted values, for messages
   // when set: the key is written into the resolved config only if this returns true
   bool (*recorded)(const SimConfig&) = nullptr;
 };
@@ -100,7 +100,7 @@ const std::vector<Entry>& table() {
     v.push_back({"solver", "scatter", Kind::String, nullptr,
                  [](const SimConfig& c) { return std::string(scatter_variant_name(c.solver.scatter)); },
                  [](SimConfig& c, const std::string& s) { return parse_scatter_variant(s, &c.solver.scatter); },
-                 "block, element, atomic, thread-buffers, serial"});
+                 scatter_variant_names()});
     v.push_back({"solver", "block_size", Kind::Int, [](SimConfig& c) -> void* { return &c.solver.block_size; }, nullptr,
                  nullptr, ""});
     B("solver", "exact_depth", [](SimConfig& c) { return &c.exact_depth; });
@@ -215,8 +215,7 @@ void apply_toml_table(const toml::table& root, const std::string& source, SimCon
           break;
         case Kind::String:
           if (auto s = val.as_string()) {
-            if (!e->set_str(cfg, s->get()))
-              type_error(("one of " + std::string(e->allowed) + ", not '" + s->get() + "'").c_str());
+            if (!e->set_str(cfg, s->get())) type_error(("one of " + e->allowed + ", not '" + s->get() + "'").c_str());
           } else {
             type_error("a string");
           }
@@ -279,7 +278,7 @@ void apply_config_assignment(const std::string& a, SimConfig& cfg) {
       break;
     }
     case Kind::String:
-      if (!e->set_str(cfg, value)) bad(("one of " + std::string(e->allowed)).c_str());
+      if (!e->set_str(cfg, value)) bad(("one of " + e->allowed).c_str());
       break;
   }
   validate(cfg, "--set " + a);
