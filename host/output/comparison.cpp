@@ -10,13 +10,6 @@ constexpr const char* kA = "/A";
 constexpr const char* kB = "/B";
 constexpr const char* kCorr = "/correlation";
 
-std::vector<double> to_vec(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
-
-Eigen::VectorXd read_vec(const File& f, const std::string& p) {
-  std::vector<double> v = f.read_double(p);
-  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
-}
-
 }  // namespace
 
 void write_comparison(File& f, const ComparisonRecord& r) {
@@ -33,8 +26,8 @@ void write_comparison(File& f, const ComparisonRecord& r) {
   f.set_attr(kCorr, "status", r.status);
   if (r.a_on_b.size() > 0) {
     const std::string c = kCorr;
-    f.write(c + "/a_on_b", to_vec(r.a_on_b), {static_cast<hsize_t>(r.a_on_b.size())});
-    f.write(c + "/b_on_a", to_vec(r.b_on_a), {static_cast<hsize_t>(r.b_on_a.size())});
+    f.write(c + "/a_on_b", to_std_vector(r.a_on_b), {static_cast<hsize_t>(r.a_on_b.size())});
+    f.write(c + "/b_on_a", to_std_vector(r.b_on_a), {static_cast<hsize_t>(r.b_on_a.size())});
     f.set_attr(kCorr, "fallbacks_ab", r.fallbacks_ab);
     f.set_attr(kCorr, "fallbacks_ba", r.fallbacks_ba);
   }
@@ -57,8 +50,8 @@ ComparisonRecord read_comparison(const File& f) {
   r.status = f.attr_string(kCorr, "status");
   const std::string c = kCorr;
   if (f.exists(c + "/a_on_b")) {
-    r.a_on_b = read_vec(f, c + "/a_on_b");
-    r.b_on_a = read_vec(f, c + "/b_on_a");
+    r.a_on_b = read_vector(f, c + "/a_on_b");
+    r.b_on_a = read_vector(f, c + "/b_on_a");
     r.fallbacks_ab = f.attr_int(kCorr, "fallbacks_ab");
     r.fallbacks_ba = f.attr_int(kCorr, "fallbacks_ba");
   }

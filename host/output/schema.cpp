@@ -481,4 +481,13 @@ void write_xdmf(const fs::path& h5_path, const fs::path& xdmf_path) {
   write_file_atomically(xdmf_path, [&](std::ostream& os) { os << text; });
 }
 
+std::vector<double> to_std_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+Eigen::VectorXd read_vector(const File& f, const std::string& path) {
+  std::vector<hsize_t> d;
+  std::vector<double> v = f.read_double(path, &d);
+  if (d.size() != 1) throw DataError("h5-schema", f.path().string() + ": dataset " + path + " is not one-dimensional");
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
 }  // namespace cf::h5

@@ -148,4 +148,9 @@ PerturbationRecord read_perturbation(const File& f);
 /// (ParaView 5.11 mis-joins a bare file name with the relative reference).
 void write_xdmf(const std::filesystem::path& h5_path, const std::filesystem::path& xdmf_path);
 
+/// A vector's values as a std::vector (what File::write takes), and a one-dimensional float64
+/// dataset back as a vector (DataError naming the file and dataset when it is not 1-D).
+std::vector<double> to_std_vector(const Eigen::VectorXd& v);
+Eigen::VectorXd read_vector(const File& f, const std::string& path);
+
 }  // namespace cf::h5

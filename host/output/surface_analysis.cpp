@@ -19,21 +19,12 @@ constexpr const char* kSmoothedSuffix = "_smoothed";
 constexpr const char* kRefusedPrefix = "INPUT: ";
 constexpr const char* kNumericalPrefix = "NUMERICAL: ";
 
-std::vector<double> to_vec(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
-
 // Row-major copy of a column-major Eigen matrix (#rows x #cols as stored in HDF5).
 std::vector<double> to_rowmajor(const Eigen::MatrixXd& m) {
   std::vector<double> r(static_cast<size_t>(m.size()));
   for (Eigen::Index i = 0; i < m.rows(); ++i)
     for (Eigen::Index j = 0; j < m.cols(); ++j) r[static_cast<size_t>(i * m.cols() + j)] = m(i, j);
   return r;
-}
-
-Eigen::VectorXd read_vec(const File& f, const std::string& p) {
-  std::vector<hsize_t> d;
-  std::vector<double> v = f.read_double(p, &d);
-  if (d.size() != 1) throw DataError("h5-schema", f.path().string() + ": dataset " + p + " is not one-dimensional");
-  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 
 template <class T>
@@ -73,16 +64,16 @@ void write_surface_analysis(File& f, const std::string& g, const SurfaceAnalysis
   f.set_attr(g, "gyrification_index", r.gyrification_index);
   f.set_attr(g, "degenerate_triangles", r.degenerate_triangles);
   f.set_attr(g, "clamped_triangles", r.clamped_triangles);
-  f.write(g + "/textures/A1", to_vec(r.a1), {nv});
-  f.write(g + "/textures/A1_curv", to_vec(r.a1_curv), {nv});
-  f.write(g + "/textures/A2", to_vec(r.a2), {nv});
+  f.write(g + "/textures/A1", to_std_vector(r.a1), {nv});
+  f.write(g + "/textures/A1_curv", to_std_vector(r.a1_curv), {nv});
+  f.write(g + "/textures/A2", to_std_vector(r.a2), {nv});
   const std::string sm = g + "/textures/" + r.texture + kSmoothedSuffix;
-  f.write(sm, to_vec(r.texture_smoothed), {nv});
+  f.write(sm, to_std_vector(r.texture_smoothed), {nv});
   f.set_attr(sm, "T", r.smooth_time);
   f.set_attr(sm, "steps", r.smooth_steps);
   const auto k = static_cast<hsize_t>(r.eigenvalues.size());
   const std::string e = g + "/eigen";
-  f.write(e + "/values", to_vec(r.eigenvalues), {k});
+  f.write(e + "/values", to_std_vector(r.eigenvalues), {k});
   f.write(e + "/vectors", to_rowmajor(r.eigenvectors), {nv, k});
   f.set_attr(e, "mass", r.mass);
   f.set_attr(e, "shift", r.shift);
@@ -119,9 +110,9 @@ SurfaceAnalysisRecord read_surface_analysis(const File& f, const std::string& g)
   r.degenerate_triangles = f.attr_int(g, "degenerate_triangles");
   r.clamped_triangles = f.attr_int(g, "clamped_triangles");
   const std::string t = g + "/textures";
-  r.a1 = read_vec(f, t + "/A1");
-  r.a1_curv = read_vec(f, t + "/A1_curv");
-  r.a2 = read_vec(f, t + "/A2");
+  r.a1 = read_vector(f, t + "/A1");
+  r.a1_curv = read_vector(f, t + "/A1_curv");
+  r.a2 = read_vector(f, t + "/A2");
   const std::string suffix = kSmoothedSuffix;
   for (const std::string& name : f.list(t)) {
     if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) {
@@ -132,11 +123,11 @@ SurfaceAnalysisRecord read_surface_analysis(const File& f, const std::string& g)
   if (r.texture.empty())
     throw DataError("h5-missing", f.path().string() + ": " + t + " holds no <texture>" + suffix + " dataset");
   const std::string sm = t + "/" + r.texture + suffix;
-  r.texture_smoothed = read_vec(f, sm);
+  r.texture_smoothed = read_vector(f, sm);
   r.smooth_time = f.attr_double(sm, "T");
   r.smooth_steps = f.attr_int(sm, "steps");
   const std::string e = g + "/eigen";
-  r.eigenvalues = read_vec(f, e + "/values");
+  r.eigenvalues = read_vector(f, e + "/values");
   std::vector<hsize_t> d;
   std::vector<double> u = f.read_double(e + "/vectors", &d);
   if (d.size() != 2 || d[1] != static_cast<hsize_t>(r.eigenvalues.size()))

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <random>
 #include <vector>
 
 #include "kernels/solver.hpp"
@@ -118,6 +119,20 @@ inline double max_abs(const std::vector<double>& v) {
   double m = 0;
   for (double x : v) m = std::max(m, std::abs(x));
   return m;
+}
+
+inline Mat3 random_rotation(std::mt19937& rng) {
+  std::normal_distribution<double> N(0, 1);
+  Eigen::Quaterniond q(N(rng), N(rng), N(rng), N(rng));
+  return q.normalized().toRotationMatrix();
+}
+
+inline std::vector<real_t> perturbed(const std::vector<real_t>& x, double amp, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(-amp, amp);
+  std::vector<real_t> y = x;
+  for (auto& v : y) v += U(rng);
+  return y;
 }
 
 }  // namespace cf::test

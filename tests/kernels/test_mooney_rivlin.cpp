@@ -15,6 +15,8 @@
 
 namespace cf {
 namespace {
+using test::perturbed;
+using test::random_rotation;
 
 using test::make_box;
 using test::max_abs;
@@ -32,12 +34,6 @@ Mat3 fd_stress(const MooneyRivlin& law, const Mat3& F, real_t mu, real_t h) {
       P(r, c) = (law.energy(Fp, mu) - law.energy(Fm, mu)) / (2 * h);
     }
   return P;
-}
-
-Mat3 random_rotation(std::mt19937& rng) {
-  std::normal_distribution<double> N(0, 1);
-  Eigen::Quaterniond q(N(rng), N(rng), N(rng), N(rng));
-  return q.normalized().toRotationMatrix();
 }
 
 TEST(MooneyRivlin, StressIsEnergyGradientRegularBranch) {
@@ -143,16 +139,8 @@ SolverParams mr_params(double a) {
   return p;
 }
 
-std::vector<real_t> perturbed(const std::vector<real_t>& x, double amp, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> U(-amp, amp);
-  std::vector<real_t> y = x;
-  for (auto& v : y) v += U(rng);
-  return y;
-}
-
 // f = -dE/dx by central differences of elastic_energy() over every coordinate.
-void expect_forces_are_energy_gradient(GrowthSolver& s, const std::vector<real_t>& x, double tol) {
+void expect_law_forces_are_energy_gradient(GrowthSolver& s, const std::vector<real_t>& x, double tol) {
   const std::vector<real_t> v0(x.size(), 0.0);
   s.set_state(x, v0, s.time(), 0);
   const std::vector<real_t> f = s.f();
@@ -183,7 +171,7 @@ TEST(MooneyRivlinSolver, ForcesAreMinusEnergyGradientBothBranches) {
   p.growth.H0 = 0.25;
   GrowthSolver s(m, p);
   const auto x = perturbed(m.x0, 0.08, 12);
-  expect_forces_are_energy_gradient(s, x, 1e-7);
+  expect_law_forces_are_energy_gradient(s, x, 1e-7);
   EXPECT_EQ(s.stats().degenerate, 0);
   auto xi = x;
   xi[0] += 0.75;
@@ -191,7 +179,7 @@ TEST(MooneyRivlinSolver, ForcesAreMinusEnergyGradientBothBranches) {
   xi[2] += 0.75;  // node 0 past the cell's far corner: inverted
   s.set_state(xi, std::vector<real_t>(xi.size(), 0.0), 0, 0);
   EXPECT_GT(s.stats().inverted, 0);
-  expect_forces_are_energy_gradient(s, xi, 1e-7);
+  expect_law_forces_are_energy_gradient(s, xi, 1e-7);
 }
 
 TEST(MooneyRivlinSolver, RigidMotionGivesZeroForce) {

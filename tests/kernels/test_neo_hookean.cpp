@@ -6,11 +6,13 @@
 #include <cmath>
 #include <random>
 
+#include "fixtures.hpp"
 #include "kernels/fast_math.hpp"
 #include "kernels/neo_hookean.hpp"
 
 namespace cf {
 namespace {
+using test::random_rotation;
 
 Mat3 fd_stress(const NeoHookean& law, const Mat3& F, real_t mu, real_t h) {
   Mat3 P;
@@ -22,12 +24,6 @@ Mat3 fd_stress(const NeoHookean& law, const Mat3& F, real_t mu, real_t h) {
       P(r, c) = (law.energy(Fp, mu) - law.energy(Fm, mu)) / (2 * h);
     }
   return P;
-}
-
-Mat3 random_rotation(std::mt19937& rng) {
-  std::normal_distribution<double> N(0, 1);
-  Eigen::Quaterniond q(N(rng), N(rng), N(rng), N(rng));
-  return q.normalized().toRotationMatrix();
 }
 
 TEST(NeoHookean, StressIsEnergyGradientRegularBranch) {

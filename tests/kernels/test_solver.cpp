@@ -16,15 +16,8 @@ namespace {
 
 using test::make_box;
 using test::max_abs;
+using test::perturbed;
 using test::test_params;
-
-std::vector<real_t> perturbed(const std::vector<real_t>& x, double amp, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> U(-amp, amp);
-  std::vector<real_t> y = x;
-  for (auto& v : y) v += U(rng);
-  return y;
-}
 
 double total_volume(const GrowthSolver& s, const SolverMesh& m) {
   double V = 0;

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -38,6 +39,13 @@ inline int h5check_schema(const std::filesystem::path& file, std::string* out) {
   ss << in.rdbuf();
   *out = ss.str();
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/// Same shape and the same bytes (NaN == NaN): Eigen matrices and vectors.
+template <class M>
+bool same_bits(const M& a, const M& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         (a.size() == 0 || std::memcmp(a.data(), b.data(), sizeof(typename M::Scalar) * a.size()) == 0);
 }
 
 }  // namespace cf::test

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "cortexfold/version.hpp"
+#include "h5check_util.hpp"
 #include "host/core/error.hpp"
 #include "host/io/mesh_io.hpp"
 #include "testutil.hpp"
@@ -22,12 +23,7 @@ using namespace cf;
 using cf::h5::File;
 
 namespace {
-
-template <class M>
-bool bit_equal(const M& a, const M& b) {
-  return a.rows() == b.rows() && a.cols() == b.cols() &&
-         (a.size() == 0 || std::memcmp(a.data(), b.data(), sizeof(typename M::Scalar) * a.size()) == 0);
-}
+using cf::test::same_bits;
 
 // Two positive tets glued on triangle (0,1,2): apex 3 above, apex 4 below. Coordinates are
 // awkward doubles on purpose; ids are permuted as after a locality reordering.
@@ -139,8 +135,8 @@ TEST(H5Schema, MeshGroupRoundTripsBitExactly) {
   }
   File r = File::open_read(p);
   h5::StoredMesh s = h5::read_mesh_group(r);
-  EXPECT_TRUE(bit_equal(s.mesh.nodes, mesh.nodes));
-  EXPECT_TRUE(bit_equal(s.mesh.tets, mesh.tets));
+  EXPECT_TRUE(same_bits(s.mesh.nodes, mesh.nodes));
+  EXPECT_TRUE(same_bits(s.mesh.tets, mesh.tets));
   EXPECT_EQ(s.mesh.tet_domain, mesh.tet_domain);
   EXPECT_EQ(s.mesh.node_input_id, mesh.node_input_id);
   EXPECT_EQ(s.mesh.tet_input_id, mesh.tet_input_id);
@@ -152,7 +148,7 @@ TEST(H5Schema, MeshGroupRoundTripsBitExactly) {
   ASSERT_TRUE(h5::has_surface_group(r));
   h5::StoredSurface ss = h5::read_surface_group(r);
   EXPECT_EQ(ss.surf_to_node, surf.surf_to_node);
-  EXPECT_TRUE(bit_equal(ss.triangles_local, surf.surface.F));
+  EXPECT_TRUE(same_bits(ss.triangles_local, surf.surface.F));
   EXPECT_EQ(ss.face_tet, surf.face_tet);
   // triangles (volume nodes) = surf_to_node[triangles_local], e.g. the first face (0,1,3).
   ASSERT_EQ(ss.triangles.rows(), 6);
@@ -297,8 +293,8 @@ TEST(H5Schema, SnapshotsRoundTripAndListNumerically) {
     EXPECT_EQ(s.area, w.area);
     EXPECT_EQ(s.volume, w.volume);
     EXPECT_EQ(s.gi, w.gi);
-    EXPECT_TRUE(bit_equal(s.surface_positions, w.surface_positions)) << w.step;
-    EXPECT_TRUE(bit_equal(s.node_positions, w.node_positions)) << w.step;
+    EXPECT_TRUE(same_bits(s.surface_positions, w.surface_positions)) << w.step;
+    EXPECT_TRUE(same_bits(s.node_positions, w.node_positions)) << w.step;
   }
   EXPECT_EQ(h5::read_snapshot(r, 500, false).node_positions.rows(), 0);
   try {
@@ -337,8 +333,8 @@ TEST(H5Schema, RealBrainMeshGroupRoundTrips) {
   h5::StoredMesh back = h5::read_mesh_group(r);
   EXPECT_EQ(back.mesh.num_nodes(), 4204);
   EXPECT_EQ(back.mesh.num_tets(), 20204);
-  EXPECT_TRUE(bit_equal(back.mesh.nodes, m.nodes));
-  EXPECT_TRUE(bit_equal(back.mesh.tets, m.tets));
+  EXPECT_TRUE(same_bits(back.mesh.nodes, m.nodes));
+  EXPECT_TRUE(same_bits(back.mesh.tets, m.tets));
   EXPECT_EQ(back.mesh.node_input_id, m.node_input_id);
   EXPECT_EQ(back.norm.scale, n.scale);
   h5::StoredSurface ss = h5::read_surface_group(r);

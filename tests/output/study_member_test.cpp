@@ -19,7 +19,7 @@ using namespace cf::h5;
 namespace {
 
 // Two steps after 0, two textures, both figure parts; awkward doubles on purpose.
-StudyMemberRecord sample(size_t ns = 3) {
+StudyMemberRecord sample_member(size_t ns = 3) {
   StudyMemberRecord r;
   r.a = 0.9;
   r.b = 1.0 + std::ldexp(1.0, -52);
@@ -86,7 +86,7 @@ haddr_t address(const File& f, const char* obj) {
 
 TEST(StudyMember, RoundTripsEveryField) {
   const auto dir = cf::test::scratch_dir("study_member_roundtrip");
-  const StudyMemberRecord r = sample();
+  const StudyMemberRecord r = sample_member();
   const StudyMemberRecord back = read_study_member(File::open_read(write(dir / "m.analysis.h5", r)));
   EXPECT_EQ(back, r);
   EXPECT_EQ(back.textures[0].name, "A2");  // configuration order, not alphabetical
@@ -95,7 +95,7 @@ TEST(StudyMember, RoundTripsEveryField) {
 
 TEST(StudyMember, RoundTripsWithoutFigureData) {
   const auto dir = cf::test::scratch_dir("study_member_plain");
-  StudyMemberRecord r = sample();
+  StudyMemberRecord r = sample_member();
   r.render.reset();
   r.eigen_smooth.reset();
   r.eigen_folded.reset();
@@ -106,7 +106,7 @@ TEST(StudyMember, RoundTripsWithoutFigureData) {
 
 TEST(StudyMember, NaNCorrelationsAndDegreesSurvive) {
   const auto dir = cf::test::scratch_dir("study_member_nan");
-  StudyMemberRecord r = sample();
+  StudyMemberRecord r = sample_member();
   r.textures[0].corr[1] = NAN;
   r.detail[1].degree_member = NAN;  // JSON has no NaN: stored as null, read back as NaN
   const auto back = read_study_member(File::open_read(write(dir / "m.analysis.h5", r)));
@@ -117,7 +117,7 @@ TEST(StudyMember, NaNCorrelationsAndDegreesSurvive) {
 
 TEST(StudyMember, LayoutPathsTypesAndShapes) {
   const auto dir = cf::test::scratch_dir("study_member_layout");
-  const auto f = File::open_read(write(dir / "m.analysis.h5", sample()));
+  const auto f = File::open_read(write(dir / "m.analysis.h5", sample_member()));
   std::vector<hsize_t> d;
   EXPECT_EQ(f.read_int64("/steps", &d), (std::vector<std::int64_t>{0, 100, 200}));
   EXPECT_EQ(d, (std::vector<hsize_t>{3}));
@@ -140,13 +140,13 @@ TEST(StudyMember, LayoutPathsTypesAndShapes) {
 TEST(StudyMember, FigureGroupsAreCreatedInSnapshotOrder) {
   const auto dir = cf::test::scratch_dir("study_member_order");
   {  // 3 steps: eigenfunctions at step 100, then the member surface and eigenfunctions at 200
-    const auto f = File::open_read(write(dir / "three.h5", sample(3)));
+    const auto f = File::open_read(write(dir / "three.h5", sample_member(3)));
     EXPECT_LT(address(f, "/render/eigen/smooth/eigenvectors"), address(f, "/render/positions"));
     EXPECT_LT(address(f, "/render/positions"), address(f, "/render/eigen/folded/eigenvectors"));
     EXPECT_LT(address(f, "/render/eigen/folded/selected"), address(f, "/steps"));
   }
   {  // 2 steps: both at step 100; the member surface first
-    StudyMemberRecord r = sample(2);
+    StudyMemberRecord r = sample_member(2);
     r.eigen_folded.reset();
     const auto f = File::open_read(write(dir / "two.h5", r));
     EXPECT_LT(address(f, "/render/positions"), address(f, "/render/eigen/smooth/eigenvectors"));
@@ -166,7 +166,7 @@ TEST(StudyMember, StatusTableAndLegend) {
 
 TEST(StudyMember, WriterRefusesArraysOfTheWrongLength) {
   const auto dir = cf::test::scratch_dir("study_member_bad");
-  StudyMemberRecord r = sample();
+  StudyMemberRecord r = sample_member();
   r.gi.pop_back();
   auto f = File::create(dir / "m.h5");
   EXPECT_THROW(write_study_member(f, r), std::invalid_argument);
@@ -174,7 +174,7 @@ TEST(StudyMember, WriterRefusesArraysOfTheWrongLength) {
 
 TEST(StudyMember, ReaderRefusesUnknownStatusCodesNamingFileAndObject) {
   const auto dir = cf::test::scratch_dir("study_member_badcode");
-  const auto p = write(dir / "m.analysis.h5", sample());
+  const auto p = write(dir / "m.analysis.h5", sample_member());
   {
     auto f = File::open_update(p);
     f.write("/A1/status", std::vector<std::int32_t>{0, 9, 0}, {3});
@@ -192,7 +192,7 @@ TEST(StudyMember, ReaderRefusesUnknownStatusCodesNamingFileAndObject) {
 
 TEST(StudyMember, ReaderRefusesAShortArrayNamingIt) {
   const auto dir = cf::test::scratch_dir("study_member_short");
-  const auto p = write(dir / "m.analysis.h5", sample());
+  const auto p = write(dir / "m.analysis.h5", sample_member());
   {
     auto f = File::open_update(p);
     f.write("/gi", std::vector<double>{1.0}, {1});

@@ -18,7 +18,7 @@ StudyMemberDetail detail(std::int64_t step, const char* tex, const char* status)
 }
 
 // ns = 2 steps, na = 2, nb = 3 (cells = 12), textures A1 then A1curv.
-StudySummaryRecord sample() {
+StudySummaryRecord sample_summary() {
   StudySummaryRecord r;
   r.command_line = "cortexfold study s.toml";
   r.omp_threads = 2;
@@ -83,13 +83,13 @@ std::filesystem::path write(const std::filesystem::path& p, const StudySummaryRe
 
 TEST(StudySummary, RoundTripsEveryField) {
   const auto dir = cf::test::scratch_dir("study_summary_roundtrip");
-  const StudySummaryRecord r = sample();
+  const StudySummaryRecord r = sample_summary();
   EXPECT_EQ(read_study_summary(File::open_read(write(dir / "summary.h5", r))), r);
 }
 
 TEST(StudySummary, LayoutTheFigureScriptReads) {
   const auto dir = cf::test::scratch_dir("study_summary_layout");
-  const auto f = File::open_read(write(dir / "summary.h5", sample()));
+  const auto f = File::open_read(write(dir / "summary.h5", sample_summary()));
   std::vector<hsize_t> d;
   f.read_double("/corr/A1curv/plain", &d);
   EXPECT_EQ(d, (std::vector<hsize_t>{2, 2, 3}));
@@ -116,7 +116,7 @@ TEST(StudySummary, LayoutTheFigureScriptReads) {
 
 TEST(StudySummary, NoRenderedMemberMeansNoTextureAttribute) {
   const auto dir = cf::test::scratch_dir("study_summary_norender");
-  StudySummaryRecord r = sample();
+  StudySummaryRecord r = sample_summary();
   r.render_members.clear();
   r.render_texture.clear();
   r.eigen_smooth.reset();
@@ -129,7 +129,7 @@ TEST(StudySummary, NoRenderedMemberMeansNoTextureAttribute) {
 
 TEST(StudySummary, WriterRefusesGridsOfTheWrongSize) {
   const auto dir = cf::test::scratch_dir("study_summary_bad");
-  StudySummaryRecord r = sample();
+  StudySummaryRecord r = sample_summary();
   r.textures[1].corr_area.pop_back();
   auto f = File::create(dir / "summary.h5");
   EXPECT_THROW(write_study_summary(f, r), std::invalid_argument);
@@ -137,7 +137,7 @@ TEST(StudySummary, WriterRefusesGridsOfTheWrongSize) {
 
 TEST(StudySummary, ReaderRefusesAWrongSizedGridNamingIt) {
   const auto dir = cf::test::scratch_dir("study_summary_short");
-  const auto p = write(dir / "summary.h5", sample());
+  const auto p = write(dir / "summary.h5", sample_summary());
   {
     auto f = File::open_update(p);
     f.write("/corr/A1/area", std::vector<double>(5, 0.5), {5});

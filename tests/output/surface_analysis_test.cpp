@@ -7,6 +7,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "h5check_util.hpp"
 #include "host/core/error.hpp"
 #include "testutil.hpp"
 
@@ -15,12 +16,7 @@ using namespace cf;
 using cf::h5::File;
 
 namespace {
-
-template <class M>
-bool bit_equal(const M& a, const M& b) {
-  return a.rows() == b.rows() && a.cols() == b.cols() &&
-         (a.size() == 0 || std::memcmp(a.data(), b.data(), sizeof(typename M::Scalar) * a.size()) == 0);
-}
+using cf::test::same_bits;
 
 Eigen::VectorXd ramp(Eigen::Index n, double seed) {
   Eigen::VectorXd v(n);
@@ -88,15 +84,15 @@ void expect_same_surface_analysis(const h5::SurfaceAnalysisRecord& g, const h5::
   EXPECT_EQ(g.gyrification_index, w.gyrification_index);
   EXPECT_EQ(g.degenerate_triangles, w.degenerate_triangles);
   EXPECT_EQ(g.clamped_triangles, w.clamped_triangles);
-  EXPECT_TRUE(bit_equal(g.a1, w.a1));
-  EXPECT_TRUE(bit_equal(g.a1_curv, w.a1_curv));
-  EXPECT_TRUE(bit_equal(g.a2, w.a2));
+  EXPECT_TRUE(same_bits(g.a1, w.a1));
+  EXPECT_TRUE(same_bits(g.a1_curv, w.a1_curv));
+  EXPECT_TRUE(same_bits(g.a2, w.a2));
   EXPECT_EQ(g.texture, w.texture);
-  EXPECT_TRUE(bit_equal(g.texture_smoothed, w.texture_smoothed));
+  EXPECT_TRUE(same_bits(g.texture_smoothed, w.texture_smoothed));
   EXPECT_EQ(g.smooth_time, w.smooth_time);
   EXPECT_EQ(g.smooth_steps, w.smooth_steps);
-  EXPECT_TRUE(bit_equal(g.eigenvalues, w.eigenvalues));
-  EXPECT_TRUE(bit_equal(g.eigenvectors, w.eigenvectors));
+  EXPECT_TRUE(same_bits(g.eigenvalues, w.eigenvalues));
+  EXPECT_TRUE(same_bits(g.eigenvectors, w.eigenvectors));
   EXPECT_EQ(g.mass, w.mass);
   EXPECT_EQ(g.shift, w.shift);
   EXPECT_EQ(g.tol, w.tol);
@@ -109,7 +105,7 @@ void expect_same_surface_analysis(const h5::SurfaceAnalysisRecord& g, const h5::
   EXPECT_EQ(g.selected, w.selected);
   EXPECT_EQ(g.signs, w.signs);
   EXPECT_EQ(g.corr, w.corr);
-  EXPECT_TRUE(bit_equal(g.sphere, w.sphere));
+  EXPECT_TRUE(same_bits(g.sphere, w.sphere));
   EXPECT_EQ(g.sphere_status, w.sphere_status);
   EXPECT_EQ(g.flipped, w.flipped);
   EXPECT_EQ(g.flipped_area_fraction, w.flipped_area_fraction);
