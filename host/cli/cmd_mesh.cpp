@@ -1,10 +1,12 @@
 // `cortexfold mesh`: tet-mesh generation with gmsh.
 //   cortexfold mesh ellipsoid --axes a,b,c --size h [--graded --core-size H [--fine-depth d]
 //                             [--grade-width w]] [--algorithm hxt|delaunay] [--threads N] -o out
-//   cortexfold mesh from-surface SURFACE [--size h] [--algorithm ...] [--threads N] -o out
+//   cortexfold mesh from-surface SURFACE [--size h | --cortex-elements N] [--graded [--core-size H]
+//                             [--fine-depth d] [--grade-width w]] [--subdivide K] [--smooth-taubin I]
+//                             [--config model.toml] [--rate R] [--algorithm ...] [--threads N] -o out
 // Output format from the extension (.mesh = Netgen neutral, .vtu = VTU) or --format
 // (netgen|medit|vtu). Prints counts, volume, quality, wall time and peak RSS, and a greppable
-// "PERFORMANCE" line.
+// "PERFORMANCE" line, then the predicted cost of a run to t = 1 of the default (or --config) model.
 #include <fmt/format.h>
 #include <sys/resource.h>
 
@@ -19,12 +21,16 @@
 #include "host/cli/commands.hpp"
 #include "host/core/atomic_file.hpp"
 #include "host/core/error.hpp"
+#include "host/core/progress.hpp"
 #include "host/gen/generate.hpp"
 #include "host/io/mesh_io.hpp"
 #include "host/io/surface_io.hpp"
+#include "host/mesh/normalize.hpp"
 #include "host/mesh/quality.hpp"
 #include "host/mesh/surface_mesh.hpp"
+#include "host/mesh/surface_prep.hpp"
 #include "host/sim/run.hpp"
+#include "host/sim/sim_config.hpp"
 
 namespace cf::cli {
 namespace {
@@ -38,8 +44,15 @@ struct CommonOptions {
   bool verbose = false;
 };
 
+// The model whose cost a mesh is predicted for (and whose H(0) --cortex-elements uses).
+struct ModelOptions {
+  std::string config;                        // simulate's --config TOML; empty = defaults
+  double rate = kMeasuredTetStepsPerSecond;  // tet-steps per wall-clock second
+};
+
 struct EllipsoidOptions {
   CommonOptions common;
+  ModelOptions model;
   std::string axes = "1,1,1";
   double size = 0.0;
   bool graded = false;
@@ -50,9 +63,17 @@ struct EllipsoidOptions {
 
 struct SurfaceOptions {
   CommonOptions common;
+  ModelOptions model;
   std::string surface;
   double size = 0.0;
+  double cortex_elements = 0.0;
   double feature_angle = 40.0;
+  bool graded = false;
+  double core_size = 0.0;     // default 4 size (as [mesh.generate] core_size)
+  double fine_depth = -1.0;   // default 4.5 size
+  double grade_width = -1.0;  // default 2.5 (core - size)
+  int subdivide = 0;
+  int smooth_taubin = 0;
 };
 
 // Peak resident set size of this process, bytes (Linux reports ru_maxrss in KiB).
@@ -177,6 +198,35 @@ void report_and_write(const TetMesh& mesh, const CommonOptions& c, MeshFormat fm
       mesh_seconds, total, mesh.num_tets(), mesh.num_tets() / std::max(mesh_seconds, 1e-9), rss_mb);
 }
 
+SimConfig load_model(const ModelOptions& m) {
+  if (!std::isfinite(m.rate) || m.rate <= 0)
+    throw UsageError(fmt::format("--rate must be a positive number of tet-steps per second (got {})", m.rate));
+  SimConfig cfg;
+  if (!m.config.empty()) apply_toml_config(m.config, cfg);
+  return cfg;
+}
+
+// The mesh as `simulate` would see it: normalised (normalize_mesh), mesh spacing a estimated
+// from its surface as host/sim does ((mean + min surface edge) / 2, model.md 2) unless the
+// config fixes mechanics.a, dt from a (SolverParams::time_step), and the cost of a run to t = 1.
+void report_run_cost(const TetMesh& mesh, const TetSurface& surf, const SimConfig& cfg, double rate) {
+  const Normalization norm = compute_normalization(mesh.nodes);
+  SolverParams p = cfg.solver;
+  const double a = p.a > 0 ? p.a : estimate_spacing(surf.surface) / norm.scale;
+  p.a = a;
+  const double H0 = cfg.solver.growth.H(0.0);
+  const RunCostPrediction cost = predict_run_cost(static_cast<double>(mesh.num_tets()), p.time_step(), 1.0, rate);
+  fmt::print(
+      "model: normalisation scale {:.6g} input units per normalised unit; spacing a = {:.5g} normalised "
+      "({:.5g} input units{}); H(0) = {:g} normalised ({:.5g} input units) = {:.3g} a\n",
+      norm.scale, a, a * norm.scale, cfg.solver.a > 0 ? ", from the config" : ", estimated as simulate does", H0,
+      H0 * norm.scale, H0 / a);
+  fmt::print(
+      "predicted run to t = 1: dt = {:.4g}, {} steps, {:.4g} tet-steps, about {:.4g} s ({}) at {:.3g} tet-steps/s "
+      "(--rate; default measured on a 2-core AMD EPYC, AVX2, 2 threads)\n",
+      cost.dt, cost.steps, cost.tet_steps, cost.seconds, Progress::format_duration(cost.seconds), rate);
+}
+
 void run_ellipsoid(const EllipsoidOptions& o, const CLI::App& sub) {
   const auto t0 = std::chrono::steady_clock::now();
   check_common(o.common);
@@ -210,6 +260,7 @@ void run_ellipsoid(const EllipsoidOptions& o, const CLI::App& sub) {
       throw UsageError(fmt::format("--grade-width must be > 0 (got {})", spec.grade_width));
   }
   const MeshFormat fmt_out = parse_output(o.common);
+  const SimConfig cfg = load_model(o.model);
   check_writable(o.common.out);
 
   fmt::print("mesh: ellipsoid semi-axes {:g}, {:g}, {:g}; size {:g}", spec.a, spec.b, spec.c, spec.h);
@@ -225,41 +276,127 @@ void run_ellipsoid(const EllipsoidOptions& o, const CLI::App& sub) {
   const double mesh_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tm).count();
   report_and_write(mesh, o.common, fmt_out, 4.0 / 3.0 * std::numbers::pi * spec.a * spec.b * spec.c,
                    "analytic 4/3 pi abc", mesh_seconds, t0);
+  report_run_cost(mesh, extract_surface(mesh), cfg, o.model.rate);
 }
 
-void run_from_surface(const SurfaceOptions& o) {
+// Enclosed-volume change in per cent.
+double percent_change(double v, double ref) { return 100.0 * (v - ref) / ref; }
+
+void print_bend(const char* what, const SurfaceMesh& s) {
+  const BendAngleStats b = bend_angles(s);
+  fmt::print(
+      "{}: {} vertices, {} triangles; bend angle between adjacent triangles max {:.2f} deg, 99th percentile "
+      "{:.2f}, mean {:.2f}\n",
+      what, s.num_vertices(), s.num_faces(), b.max_deg, b.p99_deg, b.mean_deg);
+}
+
+void run_from_surface(const SurfaceOptions& o, const CLI::App& sub) {
   const auto t0 = std::chrono::steady_clock::now();
   check_common(o.common);
+  const bool by_elements = sub.count("--cortex-elements") > 0;
+  if (by_elements && sub.count("--size") > 0)
+    throw UsageError("--size and --cortex-elements both set the surface edge length: give one");
+  if (by_elements && (!std::isfinite(o.cortex_elements) || o.cortex_elements <= 0))
+    throw UsageError(
+        fmt::format("--cortex-elements must be a positive number of elements across H(0) (got {}; "
+                    "1.5 is the resolution at which the default ellipsoid folds)",
+                    o.cortex_elements));
   if (!std::isfinite(o.size) || o.size < 0)
     throw UsageError(fmt::format("--size must be >= 0 (got {}; 0 keeps the surface triangles)", o.size));
   if (!std::isfinite(o.feature_angle) || o.feature_angle <= 0 || o.feature_angle > 180)
     throw UsageError(fmt::format("--feature-angle must be in (0, 180] degrees (got {})", o.feature_angle));
+  if (o.subdivide < 0 || o.subdivide > 6)
+    throw UsageError(
+        fmt::format("--subdivide must be 0..6 Loop levels (got {}; each level has 4x the triangles)", o.subdivide));
+  if (o.smooth_taubin < 0 || o.smooth_taubin > 100000)
+    throw UsageError(fmt::format("--smooth-taubin must be 0..100000 iterations (got {})", o.smooth_taubin));
+  const bool grading_given = sub.count("--core-size") + sub.count("--fine-depth") + sub.count("--grade-width") > 0;
+  if (grading_given && !o.graded) throw UsageError("--core-size/--fine-depth/--grade-width need --graded");
+  if (o.graded && !by_elements && !(o.size > 0))
+    throw UsageError("--graded needs a surface edge length: --size h > 0 or --cortex-elements N");
+  for (const auto& [name, v] : {std::pair{"--core-size", o.core_size}, std::pair{"--fine-depth", o.fine_depth},
+                                std::pair{"--grade-width", o.grade_width}})
+    if (sub.count(name) && (!std::isfinite(v) || v < 0))
+      throw UsageError(fmt::format("{} must be a finite length >= 0 (got {})", name, v));
+  if (sub.count("--grade-width") && !(o.grade_width > 0))
+    throw UsageError(fmt::format("--grade-width must be > 0 (got {})", o.grade_width));
   SurfaceMeshingOptions opt;
-  opt.h = o.size;
   opt.feature_angle_deg = o.feature_angle;
   opt.algorithm3d = parse_algorithm(o.common.algorithm);
   opt.threads = o.common.threads;
   opt.optimize = o.common.optimize;
   opt.verbose = o.common.verbose;
   const MeshFormat fmt_out = parse_output(o.common);
+  const SimConfig cfg = load_model(o.model);
   if (!std::filesystem::exists(o.surface)) throw IoError(o.surface + ": no such file");
   check_writable(o.common.out);
 
-  const SurfaceMesh s = read_surface(o.surface);
+  const SurfaceMesh input = read_surface(o.surface);
+  const double v_input = enclosed_volume(input);
+  SurfaceMesh s = input;
+  if (o.subdivide > 0 || o.smooth_taubin > 0) {
+    print_bend("input surface", input);
+    const auto tp = std::chrono::steady_clock::now();
+    if (o.subdivide > 0) {
+      const double before = enclosed_volume(s);
+      s = loop_subdivide(s, o.subdivide);
+      fmt::print("prepare: {} Loop subdivision level(s): enclosed volume {:+.3f} %\n", o.subdivide,
+                 percent_change(enclosed_volume(s), before));
+    }
+    if (o.smooth_taubin > 0) {
+      const double before = enclosed_volume(s);
+      s = taubin_smooth(s, o.smooth_taubin);
+      fmt::print("prepare: {} Taubin iterations (lambda 0.5, mu -0.53): enclosed volume {:+.3f} %\n", o.smooth_taubin,
+                 percent_change(enclosed_volume(s), before));
+    }
+    print_bend("prepared surface", s);
+    fmt::print("prepare: enclosed volume {:.8g} -> {:.8g} ({:+.3f} % of the input's), {:.3f} s\n", v_input,
+               enclosed_volume(s), percent_change(enclosed_volume(s), v_input),
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - tp).count());
+  }
+
+  double h = o.size;
+  const double scale = compute_normalization(s.V).scale;
+  const double H0 = cfg.solver.growth.H(0.0);
+  if (by_elements) {
+    h = cortex_edge_size(H0, o.cortex_elements, scale);
+    fmt::print(
+        "size: --cortex-elements {:g}: H(0) = {:g} normalised x scale {:.6g} = {:.5g} input units; surface "
+        "edge H/{:g} = {:.5g} input units = {:.5g} normalised\n",
+        o.cortex_elements, H0, scale, H0 * scale, o.cortex_elements, h, h / scale);
+  } else if (h > 0) {
+    fmt::print("size: surface edge {:.5g} input units = {:.5g} normalised = H(0)/{:.3g} (scale {:.6g})\n", h, h / scale,
+               H0 * scale / h, scale);
+  }
+  opt.h = h;
+  if (o.graded) {
+    opt.h_core = sub.count("--core-size") ? o.core_size : 4 * h;
+    if (!(opt.h_core > h))
+      throw UsageError(fmt::format("--core-size {:g} must be larger than the surface edge {:g}", opt.h_core, h));
+    opt.fine_depth = sub.count("--fine-depth") ? o.fine_depth : 4.5 * h;
+    opt.grade_width = sub.count("--grade-width") ? o.grade_width : 2.5 * (opt.h_core - h);
+    fmt::print(
+        "graded: edge {:.5g} within depth {:.5g}, growing to {:.5g} by depth {:.5g} (input units; "
+        "normalised {:.5g}, {:.5g}, {:.5g}, {:.5g})\n",
+        h, opt.fine_depth, opt.h_core, opt.fine_depth + opt.grade_width, h / scale, opt.fine_depth / scale,
+        opt.h_core / scale, (opt.fine_depth + opt.grade_width) / scale);
+  }
   fmt::print("mesh: interior of {} ({} vertices, {} triangles); {}; algorithm {}\n", o.surface, s.num_vertices(),
              s.num_faces(),
-             o.size > 0 ? fmt::format("surface remeshed at size {}", o.size) : std::string("surface triangles kept"),
+             h > 0 ? fmt::format("surface remeshed at size {:.5g}{}", h, o.graded ? ", graded" : "")
+                   : std::string("surface triangles kept"),
              o.common.algorithm);
-  if (o.size > 0) {
-    check_predicted_size(estimate_surface_mesh(std::abs(enclosed_volume(s)), surface_area(s), o.size), o.size, false,
+  if (h > 0)
+    check_predicted_size(estimate_surface_mesh(std::abs(enclosed_volume(s)), surface_area(s), opt), h, o.graded,
                          o.surface);
-  }
   std::fflush(stdout);
   const auto tm = std::chrono::steady_clock::now();
   const TetMesh mesh = mesh_surface_interior(s, opt);
   const double mesh_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tm).count();
-  const double ref = enclosed_volume(s);
-  report_and_write(mesh, o.common, fmt_out, ref, "enclosed by the input surface", mesh_seconds, t0);
+  report_and_write(mesh, o.common, fmt_out, v_input, "enclosed by the input surface", mesh_seconds, t0);
+  const TetSurface out_surf = extract_surface(mesh);
+  print_bend("tet-mesh surface (t = 0)", out_surf.surface);
+  report_run_cost(mesh, out_surf, cfg, o.model.rate);
 }
 
 void add_common(CLI::App* sub, CommonOptions& c) {
@@ -269,6 +406,11 @@ void add_common(CLI::App* sub, CommonOptions& c) {
   sub->add_option("--threads", c.threads, "gmsh threads (0 = OMP_NUM_THREADS / all cores)")->capture_default_str();
   sub->add_option("--optimize", c.optimize, "gmsh Mesh.Optimize passes (0 = none)")->capture_default_str();
   sub->add_flag("--verbose", c.verbose, "show gmsh's log");
+}
+
+void add_model(CLI::App* sub, ModelOptions& m) {
+  sub->add_option("--config", m.config, "model TOML (as simulate's) for H(0), a and dt; default: the default model");
+  sub->add_option("--rate", m.rate, "tet-steps per second for the predicted run time")->capture_default_str();
 }
 
 }  // namespace
@@ -289,6 +431,7 @@ void register_mesh(CLI::App& app) {
   ell->add_option("--grade-width", eo->grade_width,
                   "--graded: depth over which the size grows linearly to --core-size (default 2.5 x (core - size))");
   add_common(ell, eo->common);
+  add_model(ell, eo->model);
   ell->callback([eo, ell] { run_ellipsoid(*eo, *ell); });
 
   auto so = std::make_shared<SurfaceOptions>();
@@ -298,11 +441,24 @@ void register_mesh(CLI::App& app) {
   fs->add_option("--size", so->size,
                  "target edge length; 0 keeps the surface triangles and sizes the interior from them")
       ->capture_default_str();
+  fs->add_option("--cortex-elements", so->cortex_elements,
+                 "instead of --size: surface edge = H(0) / N, H(0) of the model (--config) in this surface's units");
   fs->add_option("--feature-angle", so->feature_angle,
                  "with --size > 0: angle (degrees) above which an edge splits the surface into patches")
       ->capture_default_str();
+  fs->add_flag("--graded", so->graded, "coarsen away from the surface (gmsh Distance + Threshold fields)");
+  fs->add_option("--core-size", so->core_size, "--graded: edge length in the core (default 4 x size)");
+  fs->add_option("--fine-depth", so->fine_depth, "--graded: depth kept at the surface size (default 4.5 x size)");
+  fs->add_option("--grade-width", so->grade_width,
+                 "--graded: depth over which the size grows linearly to --core-size (default 2.5 x (core - size))");
+  fs->add_option("--subdivide", so->subdivide, "Loop-subdivide the input surface K times before meshing")
+      ->capture_default_str();
+  fs->add_option("--smooth-taubin", so->smooth_taubin,
+                 "Taubin lambda|mu smoothing (0.5, -0.53) of the input surface, ITER iterations, after --subdivide")
+      ->capture_default_str();
   add_common(fs, so->common);
-  fs->callback([so] { run_from_surface(*so); });
+  add_model(fs, so->model);
+  fs->callback([so, fs] { run_from_surface(*so, *fs); });
 }
 
 }  // namespace cf::cli

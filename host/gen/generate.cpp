@@ -333,6 +333,73 @@ MeshSizeEstimate estimate_surface_mesh(double volume, double area, double h) {
   return e;
 }
 
+MeshSizeEstimate estimate_surface_mesh(double volume, double area, const SurfaceMeshingOptions& opt) {
+  MeshSizeEstimate e = estimate_surface_mesh(volume, area, opt.h);
+  if (!(opt.h > 0 && opt.h_core > opt.h)) return e;
+  // The region deeper than t below the surface approximated as V (1 - t/R)^3 with R = 3V/A
+  // (exact for a sphere); layers weighted by (h / h(t))^3 as in estimate_ellipsoid_mesh.
+  const double R = 3 * volume / area;
+  const auto inner_volume = [&](double t) { return t >= R ? 0.0 : volume * std::pow(1 - t / R, 3); };
+  const auto size_at = [&](double t) {
+    if (t <= opt.fine_depth) return opt.h;
+    if (t >= opt.fine_depth + opt.grade_width) return opt.h_core;
+    return opt.h + (opt.h_core - opt.h) * (t - opt.fine_depth) / opt.grade_width;
+  };
+  constexpr int kLayers = 2000;
+  double veff = 0;
+  for (int i = 0; i < kLayers; ++i) {
+    const double t0 = R * i / kLayers, t1 = R * (i + 1) / kLayers;
+    const double r = opt.h / size_at(0.5 * (t0 + t1));
+    veff += (inner_volume(t0) - inner_volume(t1)) * r * r * r;
+  }
+  e.effective_volume = veff;
+  e.tets = kTetsPerSizeCubed * veff / (opt.h * opt.h * opt.h);
+  e.bytes = kMeshBytesPerTet * e.tets;
+  return e;
+}
+
+void check_surface_meshing_options(const SurfaceMeshingOptions& o) {
+  if (o.algorithm3d != 10 && o.algorithm3d != 1)
+    throw UsageError(fmt::format("unknown 3-D algorithm {} (use 10 = HXT or 1 = Delaunay)", o.algorithm3d));
+  if (!std::isfinite(o.h)) throw UsageError("surface meshing: element size h must be finite");
+  if (o.threads < 0) throw UsageError(fmt::format("surface meshing: threads must be >= 0 (got {})", o.threads));
+  if (o.optimize < 0) throw UsageError(fmt::format("surface meshing: optimize must be >= 0 (got {})", o.optimize));
+  if (o.h > 0 && !(o.feature_angle_deg > 0 && o.feature_angle_deg <= 180))
+    throw UsageError(
+        fmt::format("surface meshing: feature_angle_deg must be in (0, 180] (got {})", o.feature_angle_deg));
+  if (!std::isfinite(o.h_core)) throw UsageError("surface meshing: core size h_core must be finite");
+  if (o.h_core > 0 && o.h_core > o.h) {
+    if (!(o.h > 0))
+      throw UsageError(fmt::format("surface meshing: a graded mesh (h_core = {}) needs a surface size h > 0 (got {})",
+                                   o.h_core, o.h));
+    if (!std::isfinite(o.fine_depth) || o.fine_depth < 0)
+      throw UsageError(fmt::format("surface meshing: graded mesh: fine_depth must be >= 0 (got {})", o.fine_depth));
+    if (!std::isfinite(o.grade_width) || o.grade_width <= 0)
+      throw UsageError(fmt::format("surface meshing: graded mesh: grade_width must be > 0 (got {})", o.grade_width));
+  }
+}
+
+double cortex_edge_size(double H0, double elements, double scale) {
+  for (const auto& [name, v] : {std::pair{"H0", H0}, std::pair{"elements", elements}, std::pair{"scale", scale}})
+    if (!std::isfinite(v) || v <= 0)
+      throw UsageError(fmt::format("cortex edge size: {} must be positive and finite (got {})", name, v));
+  return H0 / elements * scale;
+}
+
+RunCostPrediction predict_run_cost(double tets, double dt, double t_end, double rate) {
+  for (const auto& [name, v] :
+       {std::pair{"tets", tets}, std::pair{"dt", dt}, std::pair{"t_end", t_end}, std::pair{"rate", rate}})
+    if (!std::isfinite(v) || v <= 0)
+      throw UsageError(fmt::format("run cost: {} must be positive and finite (got {})", name, v));
+  RunCostPrediction p;
+  p.dt = dt;
+  const double steps = std::ceil(t_end / dt - 1e-9);
+  p.steps = steps < 9e18 ? static_cast<long long>(steps) : std::numeric_limits<long long>::max();
+  p.tet_steps = steps * tets;
+  p.seconds = p.tet_steps / rate;
+  return p;
+}
+
 // gmsh's 3-D meshing with its terminal output captured when quiet; on failure the captured
 // text is handed to `captured` for the error message.
 static void generate_volume_mesh(bool quiet, std::string& captured) {
@@ -444,11 +511,13 @@ TetMesh mesh_surface_interior(const SurfaceMesh& s, const SurfaceMeshingOptions&
                                  "clockwise seen from outside); reverse the orientation (swap two indices of every "
                                  "triangle) and retry",
                                  vol));
-  if (opt.algorithm3d != 10 && opt.algorithm3d != 1)
-    throw UsageError(fmt::format("unknown 3-D algorithm {} (use 10 = HXT or 1 = Delaunay)", opt.algorithm3d));
-  if (!std::isfinite(opt.h)) throw UsageError("surface meshing: element size h must be finite");
+  check_surface_meshing_options(opt);
+  const bool graded = opt.h > 0 && opt.h_core > opt.h;
 
-  std::string source = src + fmt::format(" (interior meshed by gmsh, h={}, algorithm3d={})", opt.h, opt.algorithm3d);
+  std::string source = src + fmt::format(" (interior meshed by gmsh, h={}", opt.h);
+  if (graded)
+    source += fmt::format(" h_core={} fine_depth={} grade_width={}", opt.h_core, opt.fine_depth, opt.grade_width);
+  source += fmt::format(", algorithm3d={})", opt.algorithm3d);
   TetMesh mesh;
   size_t surface_triangles = 0;
   {
@@ -475,8 +544,36 @@ TetMesh mesh_surface_interior(const SurfaceMesh& s, const SurfaceMeshingOptions&
         gmsh::model::mesh::classifySurfaces(opt.feature_angle_deg * std::numbers::pi / 180.0, /*boundary=*/true,
                                             /*forReparametrization=*/true, /*curveAngle=*/std::numbers::pi);
         gmsh::model::mesh::createGeometry();
-        gmsh::option::setNumber("Mesh.MeshSizeMin", opt.h);
-        gmsh::option::setNumber("Mesh.MeshSizeMax", opt.h);
+        if (graded) {
+          gmsh::vectorpair faces;
+          gmsh::model::getEntities(faces, 2);
+          std::vector<double> face_tags;
+          for (const auto& dt : faces) face_tags.push_back(dt.second);
+          // As in generate_ellipsoid: sampling spacing ~h along the bounding-box diagonal.
+          double lo[3], hi[3];
+          for (int k = 0; k < 3; ++k) {
+            lo[k] = s.V.col(k).minCoeff();
+            hi[k] = s.V.col(k).maxCoeff();
+          }
+          const double diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                                        (hi[2] - lo[2]) * (hi[2] - lo[2]));
+          const double samples = std::clamp(std::ceil(diag / opt.h), 20.0, 4000.0);
+          const int dist = gmsh::model::mesh::field::add("Distance");
+          gmsh::model::mesh::field::setNumbers(dist, "SurfacesList", face_tags);
+          gmsh::model::mesh::field::setNumber(dist, "NumPointsPerCurve", samples);
+          const int thr = gmsh::model::mesh::field::add("Threshold");
+          gmsh::model::mesh::field::setNumber(thr, "InField", dist);
+          gmsh::model::mesh::field::setNumber(thr, "SizeMin", opt.h);
+          gmsh::model::mesh::field::setNumber(thr, "SizeMax", opt.h_core);
+          gmsh::model::mesh::field::setNumber(thr, "DistMin", opt.fine_depth);
+          gmsh::model::mesh::field::setNumber(thr, "DistMax", opt.fine_depth + opt.grade_width);
+          gmsh::model::mesh::field::setAsBackgroundMesh(thr);
+          gmsh::option::setNumber("Mesh.MeshSizeMin", opt.h);
+          gmsh::option::setNumber("Mesh.MeshSizeMax", opt.h_core);
+        } else {
+          gmsh::option::setNumber("Mesh.MeshSizeMin", opt.h);
+          gmsh::option::setNumber("Mesh.MeshSizeMax", opt.h);
+        }
       } else {
         // One patch, no reparametrisation: the triangles stay as given. Interior sizes are
         // interpolated from the boundary edge lengths.

@@ -58,6 +58,11 @@ MeshSizeEstimate estimate_ellipsoid_mesh(const EllipsoidSpec& spec);
 /// area `area`.
 MeshSizeEstimate estimate_surface_mesh(double volume, double area, double h);
 
+/// Estimate for mesh_surface_interior(surface, opt): uniform at opt.h, or graded as opt says
+/// (the region deeper than t approximated by V (1 - t/R)^3, R = 3 volume / area).
+struct SurfaceMeshingOptions;
+MeshSizeEstimate estimate_surface_mesh(double volume, double area, const SurfaceMeshingOptions& opt);
+
 /// Generates an ellipsoid tet mesh (validated, positive tets, no file_triangles).
 /// Geometry: OpenCASCADE unit sphere dilated by (a, b, c) about the origin, so the surface nodes
 /// lie on x^2/a^2 + y^2/b^2 + z^2/c^2 = 1 (to OCC precision). Nodes that gmsh leaves outside
@@ -98,7 +103,41 @@ struct SurfaceMeshingOptions {
   int optimize = 1;                 ///< gmsh Mesh.Optimize
   int threads = 0;                  ///< gmsh General.NumThreads (0 = OMP default)
   bool verbose = false;             ///< gmsh log to the terminal
+  /// Graded mesh (only with h > 0), as EllipsoidSpec: edge length h within `fine_depth` of the
+  /// surface, growing linearly to `h_core` at depth fine_depth + grade_width (gmsh Distance
+  /// field to the remeshed surface patches + Threshold field). h_core <= h means uniform.
+  double h_core = 0.0;
+  double fine_depth = 0.0;
+  double grade_width = 0.0;
 };
+
+/// Throws UsageError naming the SurfaceMeshingOptions field when a value is unusable: h not
+/// finite, unknown algorithm3d, negative threads or optimize, a feature angle outside (0, 180],
+/// or graded (h_core > h) with h <= 0, a negative fine_depth or a non-positive grade_width.
+void check_surface_meshing_options(const SurfaceMeshingOptions& opt);
+
+/// Surface edge length that puts `elements` elements across the cortical thickness H(0) of the
+/// model: H0 / elements in normalised units (H0 from growth.H0, normalised units), times
+/// `scale`, the input units per normalised unit (normalize_mesh: the largest |x - c| of the
+/// mesh along any axis). UsageError unless all three are finite and > 0.
+double cortex_edge_size(double H0, double elements, double scale);
+
+/// Predicted cost of simulating a mesh of `tets` tetrahedra to model time `t_end` at time step
+/// `dt`: steps = ceil(t_end / dt - 1e-9) (as steps_to_time), tet_steps = steps x tets,
+/// seconds = tet_steps / rate (rate in tet-steps per wall-clock second).
+struct RunCostPrediction {
+  double dt = 0;
+  long long steps = 0;
+  double tet_steps = 0;
+  double seconds = 0;
+};
+RunCostPrediction predict_run_cost(double tets, double dt, double t_end, double rate);
+
+/// Default rate for predict_run_cost, tet-steps per wall-clock second: the dHCP fetal brain
+/// meshed at 1.2 mm (1 001 547 tets) simulated for 14 196 steps in 20 min 25 s on this project's
+/// 2-core AMD EPYC (AVX2) at 2 threads, setup and 3 snapshot analyses included
+/// (../shared/data/README.md): 1 001 547 x 14 196 / 1225 s = 1.16e7.
+inline constexpr double kMeasuredTetStepsPerSecond = 1.16e7;
 
 /// As above with all options. Checks first (DataError naming surface.source): at least 4
 /// vertices and faces, finite coordinates, indices in range, a closed oriented 2-manifold
