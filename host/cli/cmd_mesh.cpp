@@ -218,9 +218,10 @@ void report_run_cost(const TetMesh& mesh, const TetSurface& surf, const SimConfi
   const RunCostPrediction cost = predict_run_cost(static_cast<double>(mesh.num_tets()), p.time_step(), 1.0, rate);
   fmt::print(
       "model: normalisation scale {:.6g} input units per normalised unit; spacing a = {:.5g} normalised "
-      "({:.5g} input units{}); H(0) = {:g} normalised ({:.5g} input units) = {:.3g} a\n",
+      "({:.5g} input units{}); H(0) = {:g} normalised ({:.5g} input units) = {:.3g} a = {:.3g} mean surface "
+      "edges\n",
       norm.scale, a, a * norm.scale, cfg.solver.a > 0 ? ", from the config" : ", estimated as simulate does", H0,
-      H0 * norm.scale, H0 / a);
+      H0 * norm.scale, H0 / a, H0 * norm.scale / mean_edge_length(surf.surface));
   fmt::print(
       "predicted run to t = 1: dt = {:.4g}, {} steps, {:.4g} tet-steps, about {:.4g} s ({}) at {:.3g} tet-steps/s "
       "(--rate; default measured on a 2-core AMD EPYC, AVX2, 2 threads)\n",
@@ -332,10 +333,15 @@ void run_from_surface(const SurfaceOptions& o, const CLI::App& sub) {
   check_writable(o.common.out);
 
   const SurfaceMesh input = read_surface(o.surface);
-  const double v_input = enclosed_volume(input);
   SurfaceMesh s = input;
-  if (o.subdivide > 0 || o.smooth_taubin > 0) {
-    print_bend("input surface", input);
+  // Only a surface that mesh_surface_interior accepts is measured and prepared here; the others
+  // get its messages (below).
+  const bool closed = input.num_vertices() >= 4 && input.num_faces() >= 4 && input.V.allFinite() &&
+                      check_closed_oriented_manifold(input).empty();
+  const double v_input = closed ? enclosed_volume(input) : 0.0;
+  const bool meshable = closed && v_input > 0;
+  if (meshable) print_bend("input surface", input);
+  if (meshable && (o.subdivide > 0 || o.smooth_taubin > 0)) {
     const auto tp = std::chrono::steady_clock::now();
     if (o.subdivide > 0) {
       const double before = enclosed_volume(s);
@@ -356,7 +362,7 @@ void run_from_surface(const SurfaceOptions& o, const CLI::App& sub) {
   }
 
   double h = o.size;
-  const double scale = compute_normalization(s.V).scale;
+  const double scale = meshable && enclosed_volume(s) > 0 ? predicted_normalization_scale(s) : 1.0;
   const double H0 = cfg.solver.growth.H(0.0);
   if (by_elements) {
     h = cortex_edge_size(H0, o.cortex_elements, scale);
@@ -386,7 +392,7 @@ void run_from_surface(const SurfaceOptions& o, const CLI::App& sub) {
              h > 0 ? fmt::format("surface remeshed at size {:.5g}{}", h, o.graded ? ", graded" : "")
                    : std::string("surface triangles kept"),
              o.common.algorithm);
-  if (h > 0)
+  if (h > 0 && meshable)
     check_predicted_size(estimate_surface_mesh(std::abs(enclosed_volume(s)), surface_area(s), opt), h, o.graded,
                          o.surface);
   std::fflush(stdout);

@@ -1,9 +1,9 @@
 // Loop subdivision, Taubin smoothing and bend angles (see surface_prep.hpp).
 #include "host/mesh/surface_prep.hpp"
 
-#include <Eigen/Geometry>
 #include <fmt/format.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -25,7 +25,8 @@ void require_closed(const SurfaceMesh& s, const char* what) {
                      fmt::format("{} needs a closed surface of at least 4 vertices and 4 triangles (got {} and {})",
                                  what, s.num_vertices(), s.num_faces()));
   if (const std::string bad = check_closed_oriented_manifold(s); !bad.empty())
-    throw_data_error("not-closed", src, 0, fmt::format("{}: {}; it needs a closed, consistently oriented surface", what, bad));
+    throw_data_error("not-closed", src, 0,
+                     fmt::format("{}: {}; it needs a closed, consistently oriented surface", what, bad));
 }
 
 std::uint64_t edge_key(index_t a, index_t b) {
@@ -80,9 +81,10 @@ SurfaceMesh loop_once(const SurfaceMesh& s) {
   const index_t nv = s.num_vertices();
   const double total = static_cast<double>(nv) + static_cast<double>(e.ends.size());
   if (total > static_cast<double>(std::numeric_limits<index_t>::max()))
-    throw UsageError(fmt::format("--subdivide: the subdivided surface would have {:.3g} vertices, more than 32-bit "
-                                 "indices hold; use fewer levels",
-                                 total));
+    throw UsageError(
+        fmt::format("--subdivide: the subdivided surface would have {:.3g} vertices, more than 32-bit "
+                    "indices hold; use fewer levels",
+                    total));
   std::vector<index_t> off, nb;
   neighbours(nv, e, off, nb);
   SurfaceMesh out;
@@ -179,6 +181,31 @@ BendAngleStats bend_angles(const SurfaceMesh& s) {
   st.max_deg = ang.back();
   st.p99_deg = ang[static_cast<size_t>(0.99 * static_cast<double>(ang.size() - 1))];
   return st;
+}
+
+Eigen::Vector3d enclosed_centroid(const SurfaceMesh& s) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  double vol = 0;
+  for (index_t f = 0; f < s.num_faces(); ++f) {
+    const Eigen::Vector3d a = s.V.row(s.F(f, 0)).transpose(), b = s.V.row(s.F(f, 1)).transpose(),
+                          d = s.V.row(s.F(f, 2)).transpose();
+    const double v = a.dot(b.cross(d)) / 6;
+    vol += v;
+    c += v * (a + b + d) / 4;
+  }
+  if (!(vol > 0))
+    throw_data_error(
+        "inward-oriented", s.source.empty() ? std::string("<surface>") : s.source, 0,
+        fmt::format("the surface encloses a volume {:g} <= 0; it must be closed and oriented outward", vol));
+  return c / vol;
+}
+
+double predicted_normalization_scale(const SurfaceMesh& s) {
+  const Eigen::Vector3d c = enclosed_centroid(s);
+  double m = 0;
+  for (index_t v = 0; v < s.num_vertices(); ++v)
+    for (int k = 0; k < 3; ++k) m = std::max(m, std::abs(s.V(v, k) - c[k]));
+  return m;
 }
 
 }  // namespace cf

@@ -10,11 +10,11 @@ expect_exit 0 "mesh ellipsoid" -- "$CF" mesh ellipsoid --axes 2,1.6,1.3 --size 0
 expect_out "predicted run to t = 1: dt = " "ellipsoid prints the run cost"
 
 expect_exit 0 "graded from-surface by --cortex-elements" -- "$CF" mesh from-surface ell.mesh \
-  --cortex-elements 0.3 --graded --threads 1 -o graded.mesh
+  --cortex-elements 0.4 --graded --fine-depth 0.2 --grade-width 0.3 --threads 1 -o graded.mesh
 expect_out "graded: edge " "graded sizes printed"
 expect_out "tet-mesh surface (t = 0)" "bend angles of the result"
 expect_out "predicted run to t = 1" "run cost printed"
-# size = H(0) / N x scale = 0.042 / 0.3 x scale (default model), and scale ~2.
+# size = H(0) / N x scale = 0.042 / 0.4 x scale (default model), and scale ~2.
 /usr/bin/python3 - "$OUT" <<'PY' || fail=1
 import re, sys
 out = sys.argv[1]
@@ -23,8 +23,8 @@ m = re.search(r"H\(0\) = ([0-9.eE+-]+) normalised x scale ([0-9.eE+-]+) = ([0-9.
 if not m:
     print("FAIL: no --cortex-elements size line"); print(out[:2000]); sys.exit(1)
 H0, scale, Hin, h, hn = map(float, m.groups())
-ok = abs(H0 - 0.042) < 1e-12 and 1.9 < scale < 2.1 and abs(h - 0.042 / 0.3 * scale) < 1e-4 * h \
-     and abs(hn - 0.042 / 0.3) < 1e-4
+ok = abs(H0 - 0.042) < 1e-12 and 1.9 < scale < 2.1 and abs(h - 0.042 / 0.4 * scale) < 1e-4 * h \
+     and abs(hn - 0.042 / 0.4) < 1e-4
 tets = int(re.search(r"tetrahedra: (\d+)", out).group(1))
 print(f"H0 {H0} scale {scale} h {h} normalised {hn} tets {tets}")
 sys.exit(0 if ok else 1)
@@ -34,7 +34,7 @@ graded_tets=$(grep -oP 'tetrahedra: \K\d+' <<<"$OUT")
 
 # The same surface size uniform: more tets than graded.
 expect_exit 0 "uniform from-surface at the same size" -- "$CF" mesh from-surface ell.mesh \
-  --cortex-elements 0.3 --threads 1 -o uniform.mesh
+  --cortex-elements 0.4 --threads 1 -o uniform.mesh
 uniform_tets=$(grep -oP 'tetrahedra: \K\d+' <<<"$OUT")
 echo "graded $graded_tets tets, uniform $uniform_tets tets"
 if [ -n "$graded_tets" ] && [ -n "$uniform_tets" ] && [ "$graded_tets" -lt "$uniform_tets" ]; then

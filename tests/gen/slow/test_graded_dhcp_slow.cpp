@@ -1,14 +1,14 @@
-// The dHCP fetal brain (../shared/data) meshed at H/1.5 of the default model: graded (edge h
-// within 4.5 h of the surface, 4 h in the core) against uniform at the same surface edge. The
-// uniform mesh takes about a minute at 2 threads, hence the slow label.
+// The dHCP fetal brain (../shared/data) meshed at H/1.5 of the default model: graded against
+// uniform at the same surface edge (measured 111 126 against 418 126 tets). The two meshes take
+// about a minute at 2 threads, hence the slow label.
 #include <chrono>
 #include <cstdio>
 
 #include "host/gen/generate.hpp"
 #include "host/io/mesh_io.hpp"
-#include "host/mesh/normalize.hpp"
 #include "host/mesh/quality.hpp"
 #include "host/mesh/surface_mesh.hpp"
+#include "host/mesh/surface_prep.hpp"
 #include "testutil.hpp"
 
 namespace cf {
@@ -17,14 +17,16 @@ namespace {
 TEST(GradedSurfaceMeshSlow, DhcpBrainGradedSeveralTimesSmallerThanUniformAtHOver1p5) {
   CF_REQUIRE_SHARED(path, "dhcp_fetal_brain.mesh");
   const SurfaceMesh s = extract_surface(load_tet_mesh(path)).surface;
-  const double scale = compute_normalization(s.V).scale;
+  const double scale = predicted_normalization_scale(s);
   SurfaceMeshingOptions uni;
   uni.h = cortex_edge_size(0.042, 1.5, scale);  // default model's H(0)
   uni.threads = 2;
   SurfaceMeshingOptions gr = uni;
-  gr.h_core = 4 * gr.h;
-  gr.fine_depth = 4.5 * gr.h;
-  gr.grade_width = 2.5 * (gr.h_core - gr.h);
+  // docs/meshing.md's thin band: 2 H(0) = 3 h at the surface size, core 8 h, reached 8.7 h
+  // deeper (gradient 0.8). The defaults (4.5 h, 4 h, 7.5 h) give 2.2 x fewer tets than uniform.
+  gr.h_core = 8 * gr.h;
+  gr.fine_depth = 3 * gr.h;
+  gr.grade_width = 8.7 * gr.h;
   const auto t0 = std::chrono::steady_clock::now();
   const TetMesh mg = mesh_surface_interior(s, gr);
   const auto t1 = std::chrono::steady_clock::now();
