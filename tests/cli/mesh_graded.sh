@@ -19,7 +19,7 @@ expect_out "predicted run to t = 1" "run cost printed"
 import re, sys
 out = sys.argv[1]
 m = re.search(r"H\(0\) = ([0-9.eE+-]+) normalised x scale ([0-9.eE+-]+) = ([0-9.eE+-]+) input units; "
-              r"surface edge H/0\.3 = ([0-9.eE+-]+) input units = ([0-9.eE+-]+) normalised", out)
+              r"surface edge H/0\.4 = ([0-9.eE+-]+) input units = ([0-9.eE+-]+) normalised", out)
 if not m:
     print("FAIL: no --cortex-elements size line"); print(out[:2000]); sys.exit(1)
 H0, scale, Hin, h, hn = map(float, m.groups())
