@@ -50,7 +50,7 @@ double distance_to_surface(const Vec3& p, const SurfaceMesh& s) {
 }
 
 // Unit sphere's boundary from gmsh at edge 0.1 (Delaunay: deterministic).
-SurfaceMesh sphere_surface() {
+SurfaceMesh graded_input_sphere() {
   EllipsoidSpec spec;
   spec.h = 0.1;
   spec.threads = 1;
@@ -78,7 +78,7 @@ double mean_edge_at_depth(const TetMesh& m, double lo, double hi, index_t* count
 }
 
 TEST(GradedSurfaceMesh, FewerTetsThanUniformWithAFineBandOnTheInputSurface) {
-  const SurfaceMesh in = sphere_surface();
+  const SurfaceMesh in = graded_input_sphere();
   SurfaceMeshingOptions uni;
   uni.h = 0.07;
   uni.threads = 1;
@@ -139,7 +139,7 @@ TEST(GradedSurfaceMesh, EstimateFollowsTheGrading) {
 }
 
 TEST(GradedSurfaceMesh, BadOptionsAreUsageErrorsNamingTheField) {
-  const SurfaceMesh in = sphere_surface();
+  const SurfaceMesh in = graded_input_sphere();
   const auto msg = [&](SurfaceMeshingOptions o) {
     try {
       mesh_surface_interior(in, o);

@@ -13,7 +13,7 @@ namespace cf {
 namespace {
 
 // Unit cube, 8 vertices, 12 outward triangles (two per face).
-SurfaceMesh cube() {
+SurfaceMesh prep_cube() {
   SurfaceMesh s;
   s.source = "cube";
   s.V.resize(8, 3);
@@ -28,7 +28,7 @@ SurfaceMesh cube() {
   return s;
 }
 
-SurfaceMesh sphere_surface(double h) {
+SurfaceMesh prep_sphere(double h) {
   EllipsoidSpec spec;
   spec.h = h;
   spec.threads = 1;
@@ -39,7 +39,7 @@ SurfaceMesh sphere_surface(double h) {
 }
 
 TEST(BendAngles, CubeHasTwelveRightAnglesAndSixFlatDiagonals) {
-  const SurfaceMesh c = cube();
+  const SurfaceMesh c = prep_cube();
   ASSERT_EQ(check_closed_oriented_manifold(c), "");
   ASSERT_GT(enclosed_volume(c), 0);
   const BendAngleStats b = bend_angles(c);
@@ -49,7 +49,7 @@ TEST(BendAngles, CubeHasTwelveRightAnglesAndSixFlatDiagonals) {
 }
 
 TEST(LoopSubdivision, CountsAndClosedness) {
-  const SurfaceMesh c = cube();
+  const SurfaceMesh c = prep_cube();
   const SurfaceMesh s1 = loop_subdivide(c, 1);
   EXPECT_EQ(s1.num_vertices(), 8 + 18);  // V + E
   EXPECT_EQ(s1.num_faces(), 4 * 12);
@@ -64,7 +64,7 @@ TEST(LoopSubdivision, CountsAndClosedness) {
 TEST(LoopSubdivision, SmoothsAFacetedSphereAndSaysHowMuchItShrinks) {
   // A coarse sphere (edge ~0.4, r = 1): each level must cut the largest bend angle, by about half
   // (a smooth limit surface: the angle scales with the edge length).
-  const SurfaceMesh s0 = sphere_surface(0.4);
+  const SurfaceMesh s0 = prep_sphere(0.4);
   const double v0 = enclosed_volume(s0);
   double prev = bend_angles(s0).max_deg;
   SurfaceMesh s = s0;
@@ -82,7 +82,7 @@ TEST(LoopSubdivision, SmoothsAFacetedSphereAndSaysHowMuchItShrinks) {
 }
 
 TEST(TaubinSmoothing, NoisySphereKeepsVolumeAndLosesItsNoise) {
-  SurfaceMesh s = sphere_surface(0.1);
+  SurfaceMesh s = prep_sphere(0.1);
   const double v_clean = enclosed_volume(s);
   const double bend_clean = bend_angles(s).max_deg;
   std::mt19937 rng(7);
@@ -101,14 +101,14 @@ TEST(TaubinSmoothing, NoisySphereKeepsVolumeAndLosesItsNoise) {
 }
 
 TEST(SurfacePrep, BadInputAndBadValues) {
-  SurfaceMesh open = cube();
+  SurfaceMesh open = prep_cube();
   open.F.conservativeResize(11, 3);
   EXPECT_THROW(loop_subdivide(open, 1), DataError);
   EXPECT_THROW(taubin_smooth(open, 1), DataError);
   EXPECT_THROW(bend_angles(open), DataError);
-  EXPECT_THROW(loop_subdivide(cube(), -1), UsageError);
-  EXPECT_THROW(taubin_smooth(cube(), -1), UsageError);
-  EXPECT_THROW(taubin_smooth(cube(), 1, 0.5, -0.4), UsageError);  // |mu| <= lambda: shrinks
+  EXPECT_THROW(loop_subdivide(prep_cube(), -1), UsageError);
+  EXPECT_THROW(taubin_smooth(prep_cube(), -1), UsageError);
+  EXPECT_THROW(taubin_smooth(prep_cube(), 1, 0.5, -0.4), UsageError);  // |mu| <= lambda: shrinks
 }
 
 }  // namespace
