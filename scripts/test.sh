@@ -35,6 +35,15 @@ lap() {  # name, start time
   summary+="$(printf '  %-34s %5d s' "$1" "$s")"$'\n'
 }
 
+# Seeds ctest's scheduling costs of a fresh build folder $1 so that `ctest -j` starts the long
+# tests first instead of last (tests/ctest-costs.txt says more).
+seed_test_costs() {
+  local costs="$1/Testing/Temporary/CTestCostData.txt"
+  [ -s "$costs" ] && return 0
+  mkdir -p "$(dirname "$costs")"
+  { grep -v '^#' tests/ctest-costs.txt; echo ---; } >"$costs"
+}
+
 if has format; then
   t=$(date +%s)
   stage "format"
@@ -50,6 +59,7 @@ if has release; then
   lap "release build (with dependencies)" "$t"
   t=$(date +%s)
   stage "release tests"
+  seed_test_costs build/release
   ctest --preset release
   lap "release tests" "$t"
 else
@@ -74,6 +84,7 @@ preset_stage() {
   lap "$2 build" "$t"
   t=$(date +%s)
   stage "$2 tests ($3)"
+  seed_test_costs "build/$1"
   ctest --preset "$1"
   lap "$2 tests" "$t"
 }
