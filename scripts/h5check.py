@@ -78,7 +78,7 @@ def check_xml(path, times):
             fail("%s: %s: DataItem '%s' is not FILE:/dataset" % (path, where, text))
         parse_dims(item, where)
     # Every uniform grid: topology NumberOfElements equals the first dimension of its
-    # connectivity; volume_mesh is Tetrahedron, surface is Triangle over #V x 3 geometry.
+    # connectivity; volume is Tetrahedron, surface is Triangle, geometry #points x 3.
     n_uniform = 0
     for g in root.iter("Grid"):
         if g.get("GridType", "Uniform") != "Uniform":
@@ -89,7 +89,7 @@ def check_xml(path, times):
         x = g.find("Geometry/DataItem")
         if t is None or t.find("DataItem") is None or x is None:
             fail("%s: uniform grid %s lacks Topology or Geometry data" % (path, name))
-        want = {"volume_mesh": "Tetrahedron", "surface": "Triangle"}.get(name)
+        want = {"volume": "Tetrahedron", "surface": "Triangle"}.get(name)
         if want is None or t.get("TopologyType") != want:
             fail("%s: grid %s has topology %s" % (path, name, t.get("TopologyType")))
         n = int(t.get("NumberOfElements", "-1"))
@@ -101,30 +101,32 @@ def check_xml(path, times):
         gd = parse_dims(x, name)
         if len(gd) != 2 or gd[1] != 3:
             fail("%s: grid %s geometry is %s, expected #points x 3" % (path, name, gd))
+    # Top level: one Temporal collection per entity (surface, volume), each holding Uniform
+    # grids of the entity's own name with strictly increasing <Time>.
     top = domain.findall("Grid")
-    found = []
-    if len(top) != 1:
-        fail("%s: expected one top-level grid, found %d" % (path, len(top)))
-    if top[0].get("GridType") == "Collection":
-        if top[0].get("CollectionType") != "Temporal":
-            fail("%s: top-level collection is not Temporal" % path)
-        for step in top[0].findall("Grid"):
-            if step.get("GridType") != "Collection" or step.get("CollectionType") != "Spatial":
-                fail("%s: time step %s is not a Spatial collection" % (path, step.get("Name")))
+    if not top:
+        fail("%s: no grid in the Domain" % path)
+    names = [g.get("Name") for g in top]
+    if len(set(names)) != len(names) or not set(names) <= {"surface", "volume"}:
+        fail("%s: top-level grids %s, expected one each of surface and volume" % (path, names))
+    found = set()
+    for c in top:
+        if c.get("GridType") != "Collection" or c.get("CollectionType") != "Temporal":
+            fail("%s: top-level grid %s is not a Temporal collection" % (path, c.get("Name")))
+        ts = []
+        for step in c.findall("Grid"):
+            if step.get("Name") != c.get("Name"):
+                fail("%s: collection %s holds grid %s: names must not change with the step"
+                     % (path, c.get("Name"), step.get("Name")))
             tm = step.find("Time")
             if tm is None:
-                fail("%s: time step %s has no <Time>" % (path, step.get("Name")))
-            found.append(float(tm.get("Value")))
-            names = sorted(g.get("Name") for g in step.findall("Grid"))
-            if names != ["surface", "volume_mesh"]:
-                fail("%s: time step %s holds grids %s, expected surface and volume_mesh"
-                     % (path, step.get("Name"), names))
-    elif top[0].get("Name") != "volume_mesh":
-        fail("%s: the single top-level grid is %s, expected volume_mesh" % (path, top[0].get("Name")))
-    if any(b <= a for a, b in zip(found, found[1:])):
-        fail("%s: times are not strictly increasing: %s" % (path, found))
-    if times is not None and found != times:
-        fail("%s: times %s, expected %s" % (path, found, times))
+                fail("%s: a step of %s has no <Time>" % (path, c.get("Name")))
+            ts.append(float(tm.get("Value")))
+        if any(b <= a for a, b in zip(ts, ts[1:])):
+            fail("%s: %s: times are not strictly increasing: %s" % (path, c.get("Name"), ts))
+        if c.get("Name") == "surface" and times is not None and ts != times:
+            fail("%s: surface times %s, expected %s" % (path, ts, times))
+        found.update(ts)
     print("h5check: xml ok: %d time steps, %d uniform grids" % (len(found), n_uniform))
 
 

@@ -13,6 +13,8 @@ PKGS=(
   libqhull-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-numpy python3-h5py python3-matplotlib python3-nibabel
+  # a real client for the export/XDMF tests (tests/cli/export_paraview.sh: pvpython under xvfb-run)
+  paraview python3-paraview xvfb
   # sanitizer and fuzz stages of scripts/test.sh: clang with its sanitizer/libFuzzer runtimes,
   # and LLVM's OpenMP runtime with the Archer tool (libarcher.so) for ThreadSanitizer
   clang libclang-rt-14-dev libomp-14-dev

@@ -3,7 +3,8 @@
 //  [--checkpoint PATH] [--checkpoint-every N] [--checkpoint-seconds S] [--resume | --fresh]
 //  [--memory-limit SIZE|off] [--quiet]`
 // Loads, validates, normalises and reorders the mesh, applies M_ab, runs the growth solver
-// (host/sim/run.hpp) and writes the HDF5 result (docs/hdf5-schema.md).
+// (host/sim/run.hpp) and writes the HDF5 result (docs/hdf5-schema.md) and, next to it, its
+// XDMF 3 sidecar <out without extension>.xdmf (h5::result_xdmf, for ParaView).
 #include <fmt/format.h>
 
 #include <cmath>
@@ -14,8 +15,11 @@
 #include "host/core/error.hpp"
 #include "host/core/output_path.hpp"
 #include "host/io/mesh_io.hpp"
+#include "host/io/xdmf.hpp"
 #include "host/mesh/normalize.hpp"
 #include "host/mesh/reorder.hpp"
+#include "host/output/h5file.hpp"
+#include "host/output/schema.hpp"
 #include "host/sim/run.hpp"
 #include "host/sim/sim_config.hpp"
 #include "host/sim/simulation.hpp"
@@ -71,7 +75,11 @@ void run_simulate(const SimulateArgs& a) {
   // the mesh is even read.
   std::vector<CommandPath> inputs{{a.mesh, "mesh", ""}};
   if (!a.config.empty()) inputs.push_back({a.config, "--config", ""});
-  check_output_paths({{spec.out, "--out", ""}, {spec.checkpoint, "--checkpoint", ""}}, inputs);
+  const std::filesystem::path xdmf = std::filesystem::path(a.out).replace_extension(".xdmf");
+  check_output_paths({{spec.out, "--out", ""},
+                      {spec.checkpoint, "--checkpoint", ""},
+                      {xdmf, "XDMF sidecar", "give --out a name ending in .h5"}},
+                     inputs);
   if (a.resume && !std::filesystem::exists(spec.checkpoint))
     throw UsageError("--resume: no checkpoint at " + spec.checkpoint.string() + " (give --checkpoint PATH)");
   if (!a.resume && !a.fresh && std::filesystem::exists(spec.checkpoint))
@@ -118,6 +126,10 @@ void run_simulate(const SimulateArgs& a) {
   spec.quiet = a.quiet;
   spec.command_line = a.command_line;
   RunSummary r = run_simulation(spec);
+  {
+    const h5::ResultXdmf view = h5::result_xdmf(h5::File::open_read(spec.out));
+    write_xdmf(xdmf, spec.out, view.entities, view.comment);
+  }
   if (!a.quiet)
     fmt::print("wrote {}: {} steps in {:.1f} s{}; GI {:.4f}, inverted {}\n", spec.out.string(), r.steps_done,
                r.wall_seconds, r.resumed_at >= 0 ? fmt::format(" (resumed at step {})", r.resumed_at) : "", r.final_gi,

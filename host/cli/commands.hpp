@@ -13,5 +13,6 @@ void register_analyze(CLI::App& app);
 void register_compare(CLI::App& app);
 void register_study(CLI::App& app);
 void register_plot(CLI::App& app);
+void register_export(CLI::App& app);
 
 }  // namespace cf::cli

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   cf::cli::register_compare(app);
   cf::cli::register_study(app);
   cf::cli::register_plot(app);
+  cf::cli::register_export(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

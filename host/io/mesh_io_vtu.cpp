@@ -12,10 +12,12 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 
 #include "host/core/atomic_file.hpp"
+#include "host/io/export.hpp"
 #include "host/io/io_detail.hpp"
 #include "host/io/vtu.hpp"
 #include "host/mesh/surface_mesh.hpp"
@@ -465,6 +467,55 @@ void write_surface_vtu(const SurfaceMesh& s, const std::string& path,
     }
     o << "</PointData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
   });
+}
+
+void write_surface_vtu_binary(const SurfaceMesh& s, const std::string& path,
+                              const std::vector<SurfaceTexture>& textures,
+                              const std::vector<std::pair<std::string, MatX3r>>& vectors) {
+  const auto nv = static_cast<std::size_t>(s.V.rows());
+  const auto nf = static_cast<std::size_t>(s.F.rows());
+  for (const auto& t : textures)
+    if (t.values.size() != nv)
+      throw std::invalid_argument(path + ": texture '" + t.name + "' has " + std::to_string(t.values.size()) +
+                                  " values for " + std::to_string(nv) + " vertices");
+  for (const auto& [name, m] : vectors)
+    if (static_cast<std::size_t>(m.rows()) != nv)
+      throw std::invalid_argument(path + ": vector field '" + name + "' has " + std::to_string(m.rows()) +
+                                  " rows for " + std::to_string(nv) + " vertices");
+  const auto rows3 = [](const auto& m) {
+    std::vector<double> v(static_cast<std::size_t>(m.rows()) * 3);
+    for (Eigen::Index i = 0; i < m.rows(); ++i)
+      for (int k = 0; k < 3; ++k) v[3 * static_cast<std::size_t>(i) + static_cast<std::size_t>(k)] = m(i, k);
+    return v;
+  };
+  std::string out;
+  out += "<?xml version=\"1.0\"?>\n";
+  out += "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
+  out += "  <UnstructuredGrid>\n";
+  out += "    <Piece NumberOfPoints=\"" + std::to_string(nv) + "\" NumberOfCells=\"" + std::to_string(nf) + "\">\n";
+  out += "      <Points>\n";
+  append_array(out, "Float64", "Points", 3, rows3(s.V), VtuEncoding::Base64, 3);
+  out += "      </Points>\n      <Cells>\n";
+  std::vector<std::int32_t> conn(nf * 3);
+  std::vector<std::int64_t> offs(nf);
+  std::vector<std::uint8_t> types(nf, 5);
+  for (std::size_t f = 0; f < nf; ++f) {
+    for (int k = 0; k < 3; ++k) conn[3 * f + static_cast<std::size_t>(k)] = s.F(static_cast<Eigen::Index>(f), k);
+    offs[f] = static_cast<std::int64_t>(3 * (f + 1));
+  }
+  append_array(out, "Int32", "connectivity", 1, conn, VtuEncoding::Base64, 3);
+  append_array(out, "Int64", "offsets", 1, offs, VtuEncoding::Base64, 8);
+  append_array(out, "UInt8", "types", 1, types, VtuEncoding::Base64, 16);
+  out += "      </Cells>\n";
+  if (!textures.empty() || !vectors.empty()) {
+    out += "      <PointData>\n";
+    for (const auto& t : textures) append_array(out, "Float64", t.name, 1, t.values, VtuEncoding::Base64, 6);
+    for (const auto& [name, m] : vectors) append_array(out, "Float64", name, 3, rows3(m), VtuEncoding::Base64, 3);
+    out += "      </PointData>\n";
+  }
+  out += "    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
+  write_file_atomically(path,
+                        [&](std::ostream& os) { os.write(out.data(), static_cast<std::streamsize>(out.size())); });
 }
 
 }  // namespace cf

@@ -1,6 +1,9 @@
 #include "host/mesh/normalize.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <filesystem>
 
 #include "host/core/error.hpp"
 #include "host/mesh/coordinate_range.hpp"
@@ -37,7 +40,25 @@ Normalization normalize_mesh(TetMesh& mesh) {
 
 void denormalize_positions(MatX3r& x, const Normalization& n) {
   const Eigen::RowVector3d c = n.center.transpose();
-  for (Eigen::Index i = 0; i < x.rows(); ++i) x.row(i) = c + n.scale * x.row(i);
+  if (n.rotation == Eigen::Matrix3d::Identity()) {
+    for (Eigen::Index i = 0; i < x.rows(); ++i) x.row(i) = c + n.scale * x.row(i);
+    return;
+  }
+  const Eigen::Matrix3d Rt = n.rotation.transpose();
+  for (Eigen::Index i = 0; i < x.rows(); ++i) x.row(i) = c + n.scale * (x.row(i) * Rt);
+}
+
+std::string input_length_units(const std::string& path) {
+  std::string name = std::filesystem::path(path).filename().string();
+  std::transform(name.begin(), name.end(), name.begin(), [](unsigned char ch) { return std::tolower(ch); });
+  const auto ends_with = [&](const std::string& e) {
+    return name.size() >= e.size() && name.compare(name.size() - e.size(), e.size(), e) == 0;
+  };
+  if (ends_with(".gii")) return "mm";
+  for (const char* e : {".mesh", ".msh", ".vtu", ".vtk", ".off", ".stl", ".ply", ".h5"})
+    if (ends_with(e)) return "unknown";
+  if (name.size() > 3 && (name.rfind("lh.", 0) == 0 || name.rfind("rh.", 0) == 0)) return "mm";
+  return "unknown";
 }
 
 }  // namespace cf

@@ -34,10 +34,24 @@ struct ResultHeader {
 void write_result(File& f, const ResultHeader& h, const TetMesh& mesh, const Normalization& norm,
                   const TetSurface& surface, const std::vector<SnapshotRecord>& snapshots);
 
+/// The input file's frame (docs/hdf5-schema.md §2.2 "Units and frame"), on /mesh/normalization:
+/// attributes input_file, input_units ("mm", or "unknown" when the format fixes none) and the
+/// dataset rotation [3 x 3] (R of x = c + s R x'). Files written before these were recorded
+/// read back as R = I, units "unknown", file = /mesh@source.
+struct InputFrame {
+  std::string file;
+  std::string units = "unknown";
+};
+/// Writes the frame record (after write_mesh_group) for `norm` and the input `file`.
+void write_input_frame(File& f, const Normalization& norm, const std::string& file);
+/// Reads it back; the rotation goes into *norm.
+InputFrame read_input_frame(const File& f, Normalization* norm);
+
 struct ResultRecord {
   ResultHeader header;    ///< command_line and omp_threads from the provenance attributes
   Provenance provenance;  ///< every root provenance attribute
-  StoredMesh mesh;
+  StoredMesh mesh;        ///< mesh.norm includes the rotation of the frame record
+  InputFrame frame;
   StoredSurface surface;
   std::vector<SnapshotRecord> snapshots;  ///< ascending step
 };

@@ -13,7 +13,6 @@
 #include <type_traits>
 
 #include "cortexfold/version.hpp"
-#include "host/core/atomic_file.hpp"
 #include "host/core/error.hpp"
 
 namespace cf::h5 {
@@ -359,126 +358,77 @@ PerturbationRecord read_perturbation(const File& f) {
 
 namespace {
 
-std::string xml_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        o += "&amp;";
-        break;
-      case '<':
-        o += "&lt;";
-        break;
-      case '>':
-        o += "&gt;";
-        break;
-      case '"':
-        o += "&quot;";
-        break;
-      default:
-        o += c;
-    }
-  }
-  return o;
-}
-
-std::string fmt_time(double t) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", t);
-  return buf;
-}
-
-// <DataItem> referencing dataset `ds` of `h5ref` with shape `dims`.
-std::string data_item(const std::string& h5ref, const std::string& ds, const std::vector<hsize_t>& dims,
-                      const char* number_type, int precision, const std::string& indent) {
-  std::string d;
-  for (std::size_t i = 0; i < dims.size(); ++i) d += (i ? " " : "") + std::to_string(dims[i]);
-  return indent + "<DataItem Dimensions=\"" + d + "\" NumberType=\"" + number_type + "\" Precision=\"" +
-         std::to_string(precision) + "\" Format=\"HDF\">" + xml_escape(h5ref + ":" + ds) + "</DataItem>\n";
-}
-
 // Shape of `p`, checked to be [n] (cols == 0) or [n x cols].
-std::vector<hsize_t> shape_of(const File& f, const std::string& p, hsize_t cols) {
+XdmfData xdmf_data(const File& f, const std::string& p, unsigned long long cols, bool integer) {
   std::vector<hsize_t> d = f.dims(p);
   bool ok = cols == 0 ? d.size() == 1 : (d.size() == 2 && d[1] == cols);
   if (!ok)
     bad(f, "dataset " + p + " has rank " + std::to_string(d.size()) + ", expected " +
                (cols ? "[n x " + std::to_string(cols) + "]" : std::string("[n]")));
-  return d;
+  XdmfData x;
+  x.dataset = p;
+  x.dims.assign(d.begin(), d.end());
+  x.integer = integer;
+  return x;
 }
 
 }  // namespace
 
-void write_xdmf(const fs::path& h5_path, const fs::path& xdmf_path) {
-  File f = File::open_read(h5_path);
-  // Reference the HDF5 file relative to the XDMF file's folder (XDMF readers resolve relative
-  // names against it), absolute when they share no root.
-  fs::path xdir = xdmf_path.parent_path().empty() ? fs::path(".") : xdmf_path.parent_path();
-  std::error_code ec;
-  fs::path rel = fs::relative(fs::absolute(h5_path, ec), fs::absolute(xdir, ec), ec);
-  std::string h5ref = (ec || rel.empty()) ? fs::absolute(h5_path).string() : rel.string();
-
-  const auto nodes_d = shape_of(f, "/mesh/nodes", 3);
-  const auto tets_d = shape_of(f, "/mesh/tets", 4);
-  const auto dom_d = shape_of(f, "/mesh/tet_domain", 0);
-  const auto nid_d = shape_of(f, "/mesh/node_input_id", 0);
-  // The static tet mesh (reference configuration), indented by `ind`.
-  auto volume_grid = [&](const std::string& ind) {
-    std::string g;
-    g += ind + "<Grid Name=\"volume_mesh\" GridType=\"Uniform\">\n";
-    g += ind + "  <Topology TopologyType=\"Tetrahedron\" NumberOfElements=\"" + std::to_string(tets_d[0]) + "\">\n";
-    g += data_item(h5ref, "/mesh/tets", tets_d, "Int", 4, ind + "    ");
-    g += ind + "  </Topology>\n";
-    g += ind + "  <Geometry GeometryType=\"XYZ\">\n";
-    g += data_item(h5ref, "/mesh/nodes", nodes_d, "Float", 8, ind + "    ");
-    g += ind + "  </Geometry>\n";
-    g += ind + "  <Attribute Name=\"tet_domain\" AttributeType=\"Scalar\" Center=\"Cell\">\n";
-    g += data_item(h5ref, "/mesh/tet_domain", dom_d, "Int", 4, ind + "    ");
-    g += ind + "  </Attribute>\n";
-    g += ind + "  <Attribute Name=\"node_input_id\" AttributeType=\"Scalar\" Center=\"Node\">\n";
-    g += data_item(h5ref, "/mesh/node_input_id", nid_d, "Int", 4, ind + "    ");
-    g += ind + "  </Attribute>\n";
-    g += ind + "</Grid>\n";
-    return g;
-  };
-
-  std::ostringstream x;
-  x << "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n"
-    << "<!-- cortexfold " << kVersion << ": XDMF 3 view of " << xml_escape(h5ref)
-    << " (positions in normalised units; see docs/hdf5-schema.md) -->\n"
-    << "<Xdmf Version=\"3.0\" xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n"
-    << "  <Domain>\n";
+ResultXdmf result_xdmf(const File& f) {
+  ResultXdmf out;
+  const StoredMesh m = read_mesh_group(f);
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "x = c + s x' with c = (%.17g, %.17g, %.17g), s = %.17g", m.norm.center.x(),
+                m.norm.center.y(), m.norm.center.z(), m.norm.scale);
+  out.comment = std::string("cortexfold ") + kVersion + ": XDMF 3 view of " + f.path().filename().string() +
+                "; positions in normalised units x' (input units: " + buf +
+                ", /mesh/normalization; docs/hdf5-schema.md); time = model time";
+  const XdmfData tets = xdmf_data(f, "/mesh/tets", 4, true);
+  const XdmfData domain = xdmf_data(f, "/mesh/tet_domain", 0, true);
   const auto steps = list_snapshots(f);
-  if (has_surface_group(f) && !steps.empty()) {
-    // ParaView's Xdmf3 readers show only the temporal collection when a Domain also holds
-    // other grids, so every time step is a spatial collection of the (static) tet mesh and
-    // that step's surface (checked with ParaView 5.11's Xdmf3ReaderS/T: two blocks per step).
-    const auto tri_d = shape_of(f, "/mesh/surface/triangles_local", 3);
-    const auto vnode_d = shape_of(f, "/mesh/surface/nodes", 0);
-    x << "    <Grid Name=\"run\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-    for (std::int64_t step : steps) {
-      const std::string g = snapshot_group_name(step);
-      const auto pos_d = shape_of(f, g + "/surface_positions", 3);
-      x << "      <Grid Name=\"step_" << step << "\" GridType=\"Collection\" CollectionType=\"Spatial\">\n"
-        << "        <Time Value=\"" << fmt_time(f.attr_double(g, "t")) << "\"/>\n"
-        << volume_grid("        ") << "        <Grid Name=\"surface\" GridType=\"Uniform\">\n"
-        << "          <Topology TopologyType=\"Triangle\" NumberOfElements=\"" << tri_d[0] << "\">\n"
-        << data_item(h5ref, "/mesh/surface/triangles_local", tri_d, "Int", 4, "            ")
-        << "          </Topology>\n"
-        << "          <Geometry GeometryType=\"XYZ\">\n"
-        << data_item(h5ref, g + "/surface_positions", pos_d, "Float", 8, "            ") << "          </Geometry>\n"
-        << "          <Attribute Name=\"volume_node\" AttributeType=\"Scalar\" Center=\"Node\">\n"
-        << data_item(h5ref, "/mesh/surface/nodes", vnode_d, "Int", 4, "            ") << "          </Attribute>\n"
-        << "        </Grid>\n"
-        << "      </Grid>\n";
+  XdmfEntity surface{"surface", {}, {}}, volume{"volume", {}, {}};
+  const bool with_surface = has_surface_group(f);
+  const XdmfData tri = with_surface ? xdmf_data(f, "/mesh/surface/triangles_local", 3, true) : XdmfData{};
+  for (std::int64_t step : steps) {
+    const std::string g = snapshot_group_name(step);
+    const double t = f.attr_double(g, "t");
+    if (with_surface) {
+      XdmfGrid s;
+      s.topology = tri;
+      s.geometry = xdmf_data(f, g + "/surface_positions", 3, false);
+      const std::string tex = "/analysis" + g.substr(std::string("/snapshots").size()) + "/textures";
+      if (f.exists(tex)) {
+        for (const std::string& name : f.list(tex)) {
+          const std::vector<hsize_t> d = f.dims(tex + "/" + name);
+          if (d.size() == 1 && d[0] == s.geometry.dims[0])
+            s.attributes.push_back({name, false, xdmf_data(f, tex + "/" + name, 0, false)});
+        }
+      }
+      surface.times.push_back(t);
+      surface.steps.push_back(std::move(s));
     }
-    x << "    </Grid>\n";
-  } else {
-    x << volume_grid("    ");
+    if (f.exists(g + "/node_positions")) {
+      XdmfGrid v;
+      v.tetrahedra = true;
+      v.topology = tets;
+      v.geometry = xdmf_data(f, g + "/node_positions", 3, false);
+      v.attributes.push_back({"tet_domain", true, domain});
+      volume.times.push_back(t);
+      volume.steps.push_back(std::move(v));
+    }
   }
-  x << "  </Domain>\n</Xdmf>\n";
-  const std::string text = x.str();
-  write_file_atomically(xdmf_path, [&](std::ostream& os) { os << text; });
+  if (steps.empty()) {
+    XdmfGrid v;
+    v.tetrahedra = true;
+    v.topology = tets;
+    v.geometry = xdmf_data(f, "/mesh/nodes", 3, false);
+    v.attributes.push_back({"tet_domain", true, domain});
+    volume.times.push_back(0.0);
+    volume.steps.push_back(std::move(v));
+  }
+  if (!surface.steps.empty()) out.entities.push_back(std::move(surface));
+  if (!volume.steps.empty()) out.entities.push_back(std::move(volume));
+  return out;
 }
 
 std::vector<double> to_std_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }

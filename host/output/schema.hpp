@@ -13,7 +13,7 @@
 // and call write/read. Kinds: result.hpp (simulate), checkpoint.hpp, surface_analysis.hpp
 // (analyze; also the /A, /B groups of a comparison), comparison.hpp (compare --out),
 // study_member.hpp, study_summary.hpp. This header holds the sections several kinds share:
-// provenance, config, mesh, snapshots, perturbation, and the XDMF sidecar of a result.
+// provenance, config, mesh, snapshots, perturbation, and the XDMF view of a result.
 //
 // Conventions:
 //   - all indices are 0-based int32, in the internal (possibly reordered) numbering;
@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "host/io/xdmf.hpp"
 #include "host/mesh/normalize.hpp"
 #include "host/mesh/surface_mesh.hpp"
 #include "host/mesh/tet_mesh.hpp"
@@ -133,20 +134,23 @@ bool has_perturbation(const File& f);
 /// DataError naming the file when /perturbation or one of its parts is missing or mis-shaped.
 PerturbationRecord read_perturbation(const File& f);
 
-/// Writes an XDMF 3 sidecar (atomically) for the complete file `h5_path`.
-///   With a surface group and snapshots: one Temporal collection "run" with, per snapshot
-///   (ascending step), a Spatial collection "step_<step>" holding <Time Value="t"/> and
-///     - Grid "volume_mesh": Tetrahedron topology /mesh/tets over the static /mesh/nodes,
-///       cell attribute tet_domain, node attribute node_input_id;
-///     - Grid "surface": Triangle topology /mesh/surface/triangles_local (surface-vertex
-///       indices) over /snapshots/<step>/surface_positions, node attribute volume_node.
-///   Otherwise only the Grid "volume_mesh".
-/// (ParaView's Xdmf3 readers ignore other top-level grids next to a temporal collection,
-/// hence the tet mesh inside every step; it references the same datasets, so costs nothing.)
-/// Positions are in normalised units. The HDF5 file is referenced relative to the XDMF file's
-/// folder, so the pair can be moved together; open the .xdmf in ParaView by its full path
-/// (ParaView 5.11 mis-joins a bare file name with the relative reference).
-void write_xdmf(const std::filesystem::path& h5_path, const std::filesystem::path& xdmf_path);
+/// The XDMF 3 view of a complete result (docs/hdf5-schema.md §2.6), for cf::write_xdmf
+/// (host/io/xdmf.hpp), which writes it next to the file. Entities, each one temporal collection
+/// whose grids keep the entity's name at every step:
+///   "surface"  per snapshot (ascending step): Triangle topology /mesh/surface/triangles_local
+///              over /snapshots/<step>/surface_positions; node attributes: every per-vertex
+///              texture of /analysis/<step>/textures (A1, A1_curv, A2, <name>_smoothed) when
+///              `cortexfold analyze` has run
+///   "volume"   per snapshot that stored node_positions (`simulate --snapshot-nodes`): Tetrahedron
+///              topology /mesh/tets over /snapshots/<step>/node_positions, cell attribute
+///              tet_domain; with no snapshot at all, one step at t = 0 over /mesh/nodes
+/// Positions are the stored ones (normalised units; `comment` states the map to input units).
+/// DataError naming the file and dataset when a referenced dataset has the wrong rank.
+struct ResultXdmf {
+  std::vector<XdmfEntity> entities;
+  std::string comment;
+};
+ResultXdmf result_xdmf(const File& f);
 
 /// A vector's values as a std::vector (what File::write takes), and a one-dimensional float64
 /// dataset back as a vector (DataError naming the file and dataset when it is not 1-D).

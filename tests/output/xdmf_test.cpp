@@ -1,6 +1,10 @@
-// XDMF sidecar: well-formed XDMF 3 (checked by /usr/bin/python3 xml.etree through
-// scripts/h5check.py) whose every DataItem names an existing dataset with the stated shape and
-// dtype (h5py; skipped when h5py is absent). Also the h5py schema check of a full file.
+// XDMF sidecar (h5::result_xdmf written by cf::write_xdmf): well-formed XDMF 3 (checked by
+// /usr/bin/python3 xml.etree through scripts/h5check.py: one temporal collection per entity,
+// grid names stable across steps) whose every DataItem names an existing dataset with the
+// stated shape and dtype (h5py; skipped when h5py is absent). Also the h5py schema check of a
+// full file, and ParaView's reader when installed: the surface and the volume deform.
+#include "host/io/xdmf.hpp"
+
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -42,9 +46,15 @@ int run_h5check(const std::string& mode, const fs::path& file, const std::string
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+void write_sidecar(const fs::path& h5, const fs::path& xdmf) {
+  const h5::ResultXdmf view = h5::result_xdmf(File::open_read(h5));
+  cf::write_xdmf(xdmf, h5, view.entities, view.comment);
+}
+
 bool have_python() { return fs::exists(kPython) && fs::exists(h5check_script()); }
 
-// A 3-tet fan (nodes 0..5) with its hand-built boundary and three snapshots.
+// A 2-tet mesh (nodes 0..4) with its hand-built boundary and snapshots k = 0, 1, ..: surface
+// scaled by 1 + 0.1 k, all nodes (as simulate --snapshot-nodes stores them) by 1 + 0.05 k.
 struct Fixture {
   fs::path h5, xdmf;
   std::vector<double> times;
@@ -77,12 +87,12 @@ Fixture make_run(const std::string& name, bool with_surface, int n_snapshots) {
     r.dt = 2.2360679774997898e-05;
     r.t = static_cast<double>(r.step) * r.dt;
     r.surface_positions = m.nodes * (1.0 + 0.1 * k);
-    if (k == 1) r.node_positions = m.nodes;
+    r.node_positions = m.nodes * (1.0 + 0.05 * k);
     h5::write_snapshot(f, r);
     fx.times.push_back(r.t);
   }
   f.commit();
-  h5::write_xdmf(fx.h5, fx.xdmf);
+  write_sidecar(fx.h5, fx.xdmf);
   return fx;
 }
 
@@ -126,8 +136,8 @@ TEST(Xdmf, EveryReferencedDatasetExistsWithStatedShape) {
   int rc = run_h5check("xdmf", fx.xdmf, "", &out);
   if (rc == 77) GTEST_SKIP() << "h5py missing under /usr/bin/python3: " << out;
   EXPECT_EQ(rc, 0) << out;
-  // Per step: 4 items of the volume grid + 3 of the surface grid.
-  EXPECT_NE(out.find("21 data items"), std::string::npos) << out;
+  // Per step: 3 items of the volume grid (tets, node positions, tet_domain) + 2 of the surface.
+  EXPECT_NE(out.find("15 data items"), std::string::npos) << out;
   rc = run_h5check("schema", fx.h5, "", &out);
   EXPECT_EQ(rc, 0) << out;
 }
@@ -153,7 +163,24 @@ TEST(Xdmf, WithoutSurfaceOnlyTheVolumeGrid) {
   Fixture fx = make_run("xdmf_nosurf", false, 2);
   std::string out;
   EXPECT_EQ(run_h5check("xml", fx.xdmf, "", &out), 0) << out;
-  EXPECT_NE(out.find("0 time steps, 1 uniform grids"), std::string::npos) << out;
+  EXPECT_NE(out.find("2 time steps, 2 uniform grids"), std::string::npos) << out;
+}
+
+TEST(Xdmf, OneStableGridNamePerEntity) {
+  Fixture fx = make_run("xdmf_names", true, 3);
+  const h5::ResultXdmf v = h5::result_xdmf(File::open_read(fx.h5));
+  ASSERT_EQ(v.entities.size(), 2u);
+  EXPECT_EQ(v.entities[0].name, "surface");
+  EXPECT_EQ(v.entities[1].name, "volume");
+  ASSERT_EQ(v.entities[1].steps.size(), 3u);
+  EXPECT_EQ(v.entities[1].steps[2].geometry.dataset, "/snapshots/001000/node_positions");
+  EXPECT_EQ(v.entities[0].steps[1].geometry.dataset, "/snapshots/000500/surface_positions");
+  EXPECT_EQ(v.entities[0].times, fx.times);
+  std::ifstream in(fx.xdmf);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_EQ(ss.str().find("step_"), std::string::npos);
+  EXPECT_EQ(ss.str().find("node_input_id"), std::string::npos);
 }
 
 TEST(Xdmf, RefusesIncompleteInputAndMissingFolder) {
@@ -165,10 +192,10 @@ TEST(Xdmf, RefusesIncompleteInputAndMissingFolder) {
     f.flush();
     fs::copy_file(cf::temp_path_for(dir / "run.h5"), h5);
   }
-  EXPECT_THROW(h5::write_xdmf(h5, dir / "partial.xdmf"), IoError);
+  EXPECT_THROW(write_sidecar(h5, dir / "partial.xdmf"), IoError);
   EXPECT_FALSE(fs::exists(dir / "partial.xdmf"));
   Fixture fx = make_run("xdmf_refuse_ok", true, 1);
-  EXPECT_THROW(h5::write_xdmf(fx.h5, dir / "no_such_folder" / "x.xdmf"), IoError);
+  EXPECT_THROW(write_sidecar(fx.h5, dir / "no_such_folder" / "x.xdmf"), IoError);
 }
 
 TEST(Xdmf, ReferencesTheH5FileRelativeToTheXdmfFolder) {
@@ -177,7 +204,7 @@ TEST(Xdmf, ReferencesTheH5FileRelativeToTheXdmfFolder) {
   const fs::path sub = fx.h5.parent_path() / "views";
   fs::create_directories(sub);
   const fs::path x = sub / "run.xdmf";
-  h5::write_xdmf(fx.h5, x);
+  write_sidecar(fx.h5, x);
   std::ifstream in(x);
   std::stringstream ss;
   ss << in.rdbuf();
@@ -189,8 +216,8 @@ TEST(Xdmf, ReferencesTheH5FileRelativeToTheXdmfFolder) {
 }
 
 // A real XDMF reader, when ParaView is installed (not a build dependency: skipped otherwise).
-// pvbatch opens the sidecar with the Xdmf3ReaderS and prints, per time step, the point and
-// cell count and the x-extent of each block.
+// pvbatch opens the sidecar with the Xdmf3ReaderS and prints, per time step, the name, point
+// and cell count and the x-extent of each block.
 TEST(Xdmf, ParaViewReadsTheTimeSeriesWhenInstalled) {
   const fs::path pvbatch = "/usr/bin/pvbatch";
   if (!fs::exists(pvbatch)) GTEST_SKIP() << "ParaView (pvbatch) not installed";
@@ -210,7 +237,9 @@ TEST(Xdmf, ParaViewReadsTheTimeSeriesWhenInstalled) {
           "    it = d.NewIterator(); it.InitTraversal(); out = []\n"
           "    while not it.IsDoneWithTraversal():\n"
           "        b = it.GetCurrentDataObject()\n"
-          "        out.append('%d/%d/%.3f' % (b.GetNumberOfPoints(), b.GetNumberOfCells(), b.GetBounds()[1]))\n"
+          "        name = it.GetCurrentMetaData().Get(d.NAME())\n"
+          "        out.append('%s:%d/%d/%.3f' % (name, b.GetNumberOfPoints(), b.GetNumberOfCells(), "
+          "b.GetBounds()[1]))\n"
           "        it.GoToNextItem()\n"
           "    print('t=%.17g %s' % (t, ' '.join(out)))\n";
   });
@@ -224,8 +253,9 @@ TEST(Xdmf, ParaViewReadsTheTimeSeriesWhenInstalled) {
   const std::string out = ss.str();
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << out;
   EXPECT_NE(out.find("steps 3"), std::string::npos) << out;
-  // Tet mesh: 5 points, 2 tets, static; surface: 5 points, 6 triangles, scaled 1.0, 1.1, 1.2.
-  EXPECT_NE(out.find("t=0 5/2/1.000 5/6/1.000"), std::string::npos) << out;
-  EXPECT_NE(out.find("t=0.011180339887498949 5/2/1.000 5/6/1.100"), std::string::npos) << out;
-  EXPECT_NE(out.find("t=0.022360679774997897 5/2/1.000 5/6/1.200"), std::string::npos) << out;
+  // Surface: 5 points, 6 triangles, scaled 1.0, 1.1, 1.2; volume: 5 points, 2 tets, scaled
+  // 1.0, 1.05, 1.1 (it deforms); block names the same at every step.
+  EXPECT_NE(out.find("t=0 surface:5/6/1.000 volume:5/2/1.000"), std::string::npos) << out;
+  EXPECT_NE(out.find("t=0.011180339887498949 surface:5/6/1.100 volume:5/2/1.050"), std::string::npos) << out;
+  EXPECT_NE(out.find("t=0.022360679774997897 surface:5/6/1.200 volume:5/2/1.100"), std::string::npos) << out;
 }

@@ -1,0 +1,67 @@
+#pragma once
+// Snapshot export (`cortexfold export`, docs/export.md): one surface per time step in the
+// formats that other tools open, named <stem>_step<N>.<ext> in one folder.
+//   gifti  <stem>_step<N>.surf.gii (NIFTI_INTENT_POINTSET float32 + TRIANGLE) and, when the
+//          frame has textures, <stem>_step<N>.shape.gii (one NIFTI_INTENT_SHAPE array each,
+//          named by the texture) -- nibabel, Connectome Workbench, FreeSurfer
+//   vtu    <stem>_step<N>.vtu (VTK XML UnstructuredGrid of triangles, base64 binary float64,
+//          point data = textures and vectors) and <stem>.pvd, the time series (timestep =
+//          model time) -- ParaView, VisIt, meshio
+//   off    <stem>_step<N>.off (positions %.17g, exact)
+//   stl    <stem>_step<N>.stl (binary, float32 positions; no textures)
+// Positions and textures are written as given (the caller chooses the units).
+#include <Eigen/Core>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "host/io/surface_io.hpp"
+#include "host/mesh/surface_mesh.hpp"
+
+namespace cf {
+
+enum class ExportFormat { Gifti, Vtu, Off, Stl, Xdmf };
+
+/// "gifti,vtu" -> {Gifti, Vtu} (order kept, duplicates dropped; names: gifti, vtu, off, stl,
+/// xdmf). UsageError naming `option` and the bad entry.
+std::vector<ExportFormat> parse_export_formats(const std::string& list, const std::string& option);
+const char* export_format_name(ExportFormat f);
+
+/// One time step of an export.
+struct ExportFrame {
+  std::int64_t step = 0;
+  double t = 0;  ///< model time
+  SurfaceMesh surface;
+  std::vector<SurfaceTexture> textures;                 ///< per vertex
+  std::vector<std::pair<std::string, MatX3r>> vectors;  ///< per vertex, #V x 3 (VTU only)
+};
+
+/// "<dir>/<stem>_step<step><ext>" (ext with its dot, e.g. ".surf.gii").
+std::filesystem::path export_file(const std::filesystem::path& dir, const std::string& stem, std::int64_t step,
+                                  const std::string& ext);
+
+/// The files write_export_frame writes for `fmt` (without the .pvd), so a caller can check
+/// them before any work. `with_textures`: whether the frame has textures (GIFTI .shape.gii).
+std::vector<std::filesystem::path> export_files(const std::filesystem::path& dir, const std::string& stem,
+                                                std::int64_t step, ExportFormat fmt, bool with_textures);
+
+/// Writes the frame in one format (Xdmf: nothing here, see host/io/xdmf.hpp); returns the files
+/// written. Each file is written atomically.
+std::vector<std::filesystem::path> write_export_frame(const ExportFrame& frame, ExportFormat fmt,
+                                                      const std::filesystem::path& dir, const std::string& stem);
+
+/// A triangle surface as VTK XML UnstructuredGrid with base64 binary arrays (UInt64 headers):
+/// Points Float64 #V x 3; connectivity Int32, offsets Int64, types UInt8 (5); PointData one
+/// Float64 array per texture (#V) and per vector (#V x 3). std::invalid_argument when a texture
+/// or vector does not have #V rows. Atomic.
+void write_surface_vtu_binary(const SurfaceMesh& s, const std::string& path,
+                              const std::vector<SurfaceTexture>& textures,
+                              const std::vector<std::pair<std::string, MatX3r>>& vectors);
+
+/// ParaView data collection (.pvd): one DataSet per (time, file), files referenced relative to
+/// the .pvd's folder. Atomic.
+void write_pvd(const std::filesystem::path& pvd, const std::vector<std::pair<double, std::filesystem::path>>& series);
+
+}  // namespace cf
