@@ -6,8 +6,8 @@ import sys
 from paraview.simple import (Xdmf3ReaderS, PVDReader, Show, ColorBy, GetActiveViewOrCreate, ResetCamera,
                              SaveScreenshot, UpdatePipeline)
 from paraview import servermanager as sm
-import vtk
-from vtk.util.numpy_support import vtk_to_numpy
+from vtkmodules.vtkIOImage import vtkPNGReader
+from vtkmodules.util.numpy_support import vtk_to_numpy
 import numpy as np
 
 xdmf, pvd, png, nsteps = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4])
@@ -76,7 +76,7 @@ disp.RescaleTransferFunctionToDataRange(True, False)
 ResetCamera(view)
 SaveScreenshot(png, view, ImageResolution=[480, 360])
 
-r = vtk.vtkPNGReader()
+r = vtkPNGReader()
 r.SetFileName(png)
 r.Update()
 img = r.GetOutput()
