@@ -2,6 +2,7 @@
 # sidecar and the PVD series of a short run; prints what they see and renders the last step
 # coloured by A2 into a PNG, then measures that picture (vtkPNGReader: no PIL needed).
 # argv: XDMF PVD PNG EXPECTED_STEPS
+import os
 import sys
 from paraview.simple import (Xdmf3ReaderS, PVDReader, Show, ColorBy, GetActiveViewOrCreate, ResetCamera,
                              SaveScreenshot, UpdatePipeline)
@@ -27,7 +28,8 @@ def blocks(d):
     while not it.IsDoneWithTraversal():
         b = it.GetCurrentDataObject()
         pd = b.GetPointData()
-        out.append((it.GetCurrentMetaData().Get(d.NAME()), b.GetNumberOfPoints(), b.GetNumberOfCells(),
+        kind = {5: "surface", 10: "volume"}.get(b.GetCellType(0) if b.GetNumberOfCells() else -1, "?")
+        out.append((kind, b.GetNumberOfPoints(), b.GetNumberOfCells(),
                     sorted(pd.GetArrayName(i) for i in range(pd.GetNumberOfArrays())), b.GetBounds()))
         it.GoToNextItem()
     return out
@@ -45,9 +47,12 @@ for t in ts:
     x.UpdatePipeline(t)
     bl = blocks(sm.Fetch(x))
     print("xdmf t=%.6g" % t, [(b[0], b[1], b[2]) for b in bl])
-    names.append([b[0] for b in bl])
+    names.append([b[:3] for b in bl])
     extents.append([b[4][1] - b[4][0] for b in bl])
-check(all(n == ["surface", "volume"] for n in names), "xdmf blocks are surface and volume at every step")
+# ParaView 5.11 labels the blocks Block0, Block1 (it does not carry XDMF grid names): block 0 is
+# the triangle surface and block 1 the tet volume at every step, with the same sizes.
+check(all(n == names[0] for n in names) and [b[0] for b in names[0]] == ["surface", "volume"],
+      "xdmf blocks: triangles then tets, the same at every step")
 check(extents[0] != extents[-1], "xdmf geometry changes between the first and last step")
 
 p = PVDReader(FileName=pvd)
@@ -88,4 +93,7 @@ colours = len({tuple(c) for c in a[fg].tolist()})
 print("png %dx%d: %.1f%% non-background pixels, %d distinct colours" % (w, h, 100.0 * fg.mean(), colours))
 check(fg.mean() > 0.05, "more than 5% of the picture is the surface")
 check(colours > 50, "more than 50 distinct colours (a colour map, not a flat fill)")
-sys.exit(0 if ok else 1)
+# os._exit: ParaView 5.11's teardown of the render window under Xvfb ends in "X Error ...
+# GLXBadContext" and exit 1 after everything above has run; the verdict is ours.
+sys.stdout.flush()
+os._exit(0 if ok else 1)

@@ -8,6 +8,7 @@
 # Skips (77) when pvpython or xvfb-run is absent
 # (Debian: apt-get install paraview python3-paraview xvfb; scripts/install-deps.sh).
 source "$(dirname "$0")/common.sh"
+HERE="$(cd "$(dirname "$0")" && pwd)"
 for tool in pvpython xvfb-run; do
   command -v "$tool" >/dev/null || { echo "SKIP: $tool not installed (apt-get install paraview python3-paraview xvfb)"; exit 77; }
 done
@@ -19,7 +20,7 @@ expect_exit 0 "analyze" -- "$CF" analyze run.h5
 expect_exit 0 "export" -- "$CF" export run.h5 -o . --format vtu,xdmf
 expect_exit 0 "pvpython reads the xdmf and the pvd and renders" -- \
   timeout 600 xvfb-run -a -s "-screen 0 1280x1024x24 +extension GLX +render -noreset" \
-  pvpython "$(dirname "$0")/export_paraview.py" \
+  pvpython "$HERE/export_paraview.py" \
   "$PWD/run.xdmf" "$PWD/run.pvd" "$PWD/last_A2.png" 3
 echo "$OUT" | grep -E "^(ok|FAIL|xdmf|pvd|png)"
 expect_out "ok: more than 50 distinct colours" "rendered picture"
