@@ -11,18 +11,11 @@
 # MANIFEST.tsv line (readers) or to tests/fuzz/corpus/fuzz_toml (configs) once fixed, so
 # every later run replays it.
 #   scripts/run-fuzz.sh [seconds-per-target] [target...]   e.g. scripts/run-fuzz.sh 60 fuzz_netgen
+#   scripts/run-fuzz.sh --seeds TARGET   prints TARGET's seed files (relative to the source tree),
+#                                        one a line, and exits (no build; tests/cli/fuzz_seeds.sh)
 set -euo pipefail
-secs="${1:-30}"
-shift || true
 root="$(cd "$(dirname "$0")/.." && pwd)"
-build="$root/build/fuzz"
-par="${CORTEXFOLD_FUZZ_JOBS:-2}"
 all=(fuzz_netgen fuzz_medit fuzz_gmsh fuzz_vtu fuzz_off fuzz_stl fuzz_ply fuzz_gifti fuzz_toml)
-targets=("$@")
-if [ ${#targets[@]} -eq 0 ]; then targets=("${all[@]}"); fi
-cd "$root"
-cmake --preset fuzz >/dev/null
-cmake --build --preset fuzz --target "${targets[@]}"
 
 seed_globs() {  # file patterns of the target's format
   case "$1" in
@@ -38,14 +31,34 @@ seed_globs() {  # file patterns of the target's format
   esac
 }
 
+seed_files() {  # target -> its seed files, one a line
+  local f
+  cd "$root"
+  # shellcheck disable=SC2046
+  for f in $(seed_globs "$1") tests/fuzz/corpus/"$1"/*; do
+    if [ -f "$f" ]; then echo "$f"; fi
+  done
+}
+
+if [ "${1:-}" = --seeds ]; then
+  seed_files "${2:?--seeds TARGET}"
+  exit 0
+fi
+secs="${1:-30}"
+shift || true
+build="$root/build/fuzz"
+par="${CORTEXFOLD_FUZZ_JOBS:-2}"
+targets=("$@")
+if [ ${#targets[@]} -eq 0 ]; then targets=("${all[@]}"); fi
+cd "$root"
+cmake --preset fuzz >/dev/null
+cmake --build --preset fuzz --target "${targets[@]}"
+
 run_one() {  # target -> build/fuzz/<target>.log and .rc
   local t="$1" corpus="$build/corpus/$1" dict="$root/tests/fuzz/dict/${1#fuzz_}.dict"
   mkdir -p "$corpus" "$build/artifacts/$t"
   local f
-  # shellcheck disable=SC2046
-  for f in $(seed_globs "$t") tests/fuzz/corpus/"$t"/*; do
-    if [ -f "$f" ]; then cp -n "$f" "$corpus/" || true; fi
-  done
+  while read -r f; do cp -n "$f" "$corpus/" || true; done < <(seed_files "$t")
   local dict_opt=()
   if [ -f "$dict" ]; then dict_opt=(-dict="$dict"); fi
   local rc=0

@@ -19,6 +19,7 @@
 #include "host/cli/commands.hpp"
 #include "host/core/atomic_file.hpp"
 #include "host/core/error.hpp"
+#include "host/core/output_path.hpp"
 #include "host/io/surface_io.hpp"
 #include "host/io/vtu.hpp"
 #include "host/output/comparison.hpp"
@@ -89,9 +90,15 @@ void run_compare(const CompareCli& c) {
     throw UsageError(
         fmt::format("--eigenpairs {} is too few: the selection looks at u1..u{}, so at least {} are needed",
                     c.eigenpairs, opt.selection.last, opt.selection.last + 1));
-  for (const std::string& p : {c.out, c.vtu.empty() ? std::string() : c.vtu + "_A.vtu",
-                               c.gifti.empty() ? std::string() : c.gifti + "_A.func.gii"})
-    if (!p.empty()) check_writable(p);
+  // Every output refused up front (a device, a folder, an input, another output, a folder that is
+  // not writable), before the surfaces are read.
+  std::vector<CommandPath> outputs;
+  if (!c.out.empty()) outputs.push_back({c.out, "--out", ""});
+  for (const char* side : {"_A.vtu", "_B.vtu"})
+    if (!c.vtu.empty()) outputs.push_back({c.vtu + side, "--vtu", "choose another --vtu PREFIX"});
+  for (const char* side : {"_A.func.gii", "_B.func.gii"})
+    if (!c.gifti.empty()) outputs.push_back({c.gifti + side, "--gifti", "choose another --gifti PREFIX"});
+  check_output_paths(outputs, {{c.a, "A", ""}, {c.b, "B", ""}});
 
   SurfaceMesh A = read_surface(c.a), B = read_surface(c.b);
   if (A.source.empty()) A.source = c.a;

@@ -19,6 +19,7 @@
 #include "host/cli/commands.hpp"
 #include "host/core/atomic_file.hpp"
 #include "host/core/error.hpp"
+#include "host/core/output_path.hpp"
 #include "host/gen/generate.hpp"
 #include "host/io/mesh_io.hpp"
 #include "host/io/surface_io.hpp"
@@ -97,7 +98,7 @@ const char* format_name(MeshFormat f) {
 
 void check_common(const CommonOptions& c) {
   if (c.out.empty()) throw UsageError("-o/--output is required");
-  if (c.threads < 0) throw UsageError(fmt::format("--threads must be >= 0 (got {})", c.threads));
+  check_threads_option(c.threads, "--threads", "OMP_NUM_THREADS / all cores");
   if (c.optimize < 0) throw UsageError(fmt::format("--optimize must be >= 0 (got {})", c.optimize));
 }
 
@@ -210,7 +211,7 @@ void run_ellipsoid(const EllipsoidOptions& o, const CLI::App& sub) {
       throw UsageError(fmt::format("--grade-width must be > 0 (got {})", spec.grade_width));
   }
   const MeshFormat fmt_out = parse_output(o.common);
-  check_writable(o.common.out);
+  check_output_paths({{o.common.out, "-o", ""}}, {});
 
   fmt::print("mesh: ellipsoid semi-axes {:g}, {:g}, {:g}; size {:g}", spec.a, spec.b, spec.c, spec.h);
   if (o.graded)
@@ -243,7 +244,7 @@ void run_from_surface(const SurfaceOptions& o) {
   opt.verbose = o.common.verbose;
   const MeshFormat fmt_out = parse_output(o.common);
   if (!std::filesystem::exists(o.surface)) throw IoError(o.surface + ": no such file");
-  check_writable(o.common.out);
+  check_output_paths({{o.common.out, "-o", ""}}, {{o.surface, "surface", ""}});
 
   const SurfaceMesh s = read_surface(o.surface);
   fmt::print("mesh: interior of {} ({} vertices, {} triangles); {}; algorithm {}\n", o.surface, s.num_vertices(),

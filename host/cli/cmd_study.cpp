@@ -15,6 +15,7 @@
 
 #include "host/cli/commands.hpp"
 #include "host/core/error.hpp"
+#include "host/core/output_path.hpp"
 #include "host/sim/run.hpp"
 #include "host/study/study.hpp"
 
@@ -47,8 +48,15 @@ void run(const StudyArgs& a) {
     parse_memory_limit(a.memory_limit, "--memory-limit");
     ::setenv("CORTEXFOLD_MEMORY_LIMIT", a.memory_limit.c_str(), 1);
   }
+  if (a.jobs >= 0) check_threads_option(a.jobs, "--jobs", "one per thread");
   StudyConfig cfg = load_study_config(a.config);
   if (!a.out.empty()) cfg.out_dir = a.out;
+  // The output folder refused up front (a file, a device, an input, not writable), before any
+  // member runs.
+  std::vector<CommandPath> inputs;
+  if (!a.config.empty()) inputs.push_back({a.config, "config", ""});
+  if (!cfg.mesh_path.empty()) inputs.push_back({cfg.mesh_path, "mesh.path", ""});
+  check_output_folder({cfg.out_dir, a.out.empty() ? "[study] out" : "--out", ""}, inputs);
   StudyOptions o;
   o.member = a.member;
   o.jobs = a.jobs;

@@ -85,6 +85,27 @@ void check_output_paths(const std::vector<CommandPath>& outputs, const std::vect
   }
 }
 
+void check_output_folder(const CommandPath& o, const std::vector<CommandPath>& inputs) {
+  if (o.path.empty()) throw UsageError(o.role + ": the path is empty; " + remedy_of(o));
+  for (const CommandPath& in : inputs)
+    if (!in.path.empty() && same_file(o.path, in.path))
+      throw UsageError(named(o) + " is the input " + named(in) + ": a folder cannot replace it; " + remedy_of(o));
+  std::error_code ec;
+  const fs::file_status st = fs::status(o.path, ec);
+  if (!ec && st.type() == fs::file_type::regular) throw IoError(named(o) + " is a file, not a folder; " + remedy_of(o));
+  if (!ec && fs::exists(st) && st.type() != fs::file_type::directory)
+    throw UsageError(named(o) + " is " + kind_of(st.type()) + ", not a folder; " + remedy_of(o));
+  // The folder itself when it exists, else the nearest existing ancestor (where the run creates it).
+  fs::path dir = canonical_or_absolute(o.path);
+  while (!fs::exists(dir, ec) && dir.has_parent_path() && dir.parent_path() != dir) dir = dir.parent_path();
+  if (!fs::is_directory(dir, ec))
+    throw IoError(named(o) + ": '" + dir.string() +
+                  "' is not a folder, so the output folder cannot be created there; " + remedy_of(o));
+  if (::access(dir.c_str(), W_OK | X_OK) != 0)
+    throw IoError(named(o) + ": the folder '" + dir.string() + "' is not writable (" + std::strerror(errno) + "); " +
+                  remedy_of(o));
+}
+
 int remove_stale_temporaries_in(const fs::path& dir, const std::string& stem) {
   int removed = 0;
   std::error_code ec;

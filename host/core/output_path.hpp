@@ -26,6 +26,13 @@ struct CommandPath {
 /// for a collision, the other path's role.
 void check_output_paths(const std::vector<CommandPath>& outputs, const std::vector<CommandPath>& inputs);
 
+/// The same checks for an output folder (a study's --out), which may exist: refused (UsageError)
+/// when it is one of the inputs or exists as a device node, a FIFO or a socket (links followed);
+/// refused (IoError, like a path below a file) when it exists as a regular file, when it exists
+/// and is not writable, or when it is missing and its nearest existing ancestor is not a
+/// writable folder (the run creates the missing levels).
+void check_output_folder(const CommandPath& folder, const std::vector<CommandPath>& inputs);
+
 /// True when `a` and `b` name the same file: filesystem::equivalent when both exist, equal
 /// weakly_canonical paths otherwise.
 bool same_file(const std::filesystem::path& a, const std::filesystem::path& b);
