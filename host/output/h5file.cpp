@@ -1,5 +1,8 @@
 #include "host/output/h5file.hpp"
 
+#include <fmt/format.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstring>
 #include <limits>
@@ -302,7 +305,27 @@ std::vector<T> read_numeric(const File& f, const std::string& p, std::vector<hsi
   }
   Hid space(H5Dget_space(d.get()), H5Sclose);
   std::vector<hsize_t> dims = space_dims(space.get());
-  std::vector<T> out(element_count(dims));
+  // The shape is whatever the file declares (a chunked dataset of 10^12 rows takes a few bytes):
+  // refuse one larger than this machine's memory before allocating, and name the dataset and
+  // its size if the allocation fails anyway.
+  double bytes = static_cast<double>(sizeof(T));
+  for (hsize_t n : dims) bytes *= static_cast<double>(n);
+  const auto gib = [](double b) { return fmt::format("{:.4g} GiB", b / (1024.0 * 1024.0 * 1024.0)); };
+  const auto named = [&] {
+    return "dataset " + p + " of shape " + dims_str(dims) + " (" + std::to_string(sizeof(T)) + "-byte values, " +
+           gib(bytes) + ")";
+  };
+  const double phys = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGE_SIZE));
+  if (phys > 0 && bytes > phys)
+    FileAccess::data_fail(f, "memory",
+                          named() + " is larger than this machine's memory (" + gib(phys) +
+                              "): the file is damaged or not a cortexfold file");
+  std::vector<T> out;
+  try {
+    out.resize(element_count(dims));
+  } catch (const std::bad_alloc&) {
+    FileAccess::data_fail(f, "memory", "out of memory reading " + named() + "; free memory or use a machine with more");
+  }
   if (!out.empty() && H5Dread(d.get(), NumTraits<T>::mem(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0) {
     FileAccess::data_fail(f, "h5-corrupt", "reading dataset " + p + " failed (" + hdf5_error_detail() + ")");
   }

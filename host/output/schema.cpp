@@ -304,10 +304,24 @@ SnapshotRecord read_snapshot(const File& f, std::int64_t step, bool with_nodes) 
   s.area = f.attr_double(g, "area");
   s.volume = f.attr_double(g, "volume");
   s.gi = f.attr_double(g, "gi");
+  // One row per surface vertex (/mesh/surface/nodes) and per node (/mesh/nodes): a truncated or
+  // foreign positions dataset is named here, with both shapes, before any triangle uses it.
+  auto rows_must_match = [&](const std::string& p, const std::string& per) {
+    if (!f.exists(per)) return;
+    const std::vector<hsize_t> want = f.dims(per), got = f.dims(p);
+    if (want.empty() || (got.size() == 2 && got[0] == want[0] && got[1] == 3)) return;
+    std::string shape;
+    for (std::size_t i = 0; i < got.size(); ++i) shape += (i ? " x " : "") + std::to_string(got[i]);
+    bad(f, "dataset " + p + " has shape [" + shape + "], expected [" + std::to_string(want[0]) +
+               " x 3]: one row per entry of " + per + " (" + std::to_string(want[0]) +
+               "); the file is truncated or its snapshot belongs to another mesh");
+  };
+  rows_must_match(g + "/surface_positions", "/mesh/surface/nodes");
   std::size_t V = 0;
   auto sp = read_table<double>(f, g + "/surface_positions", 3, -1, &V);
   s.surface_positions = Eigen::Map<const MatX3r>(sp.data(), static_cast<Eigen::Index>(V), 3);
   if (with_nodes && f.exists(g + "/node_positions")) {
+    rows_must_match(g + "/node_positions", "/mesh/nodes");
     std::size_t N = 0;
     auto np = read_table<double>(f, g + "/node_positions", 3, -1, &N);
     s.node_positions = Eigen::Map<const MatX3r>(np.data(), static_cast<Eigen::Index>(N), 3);
