@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -171,7 +172,7 @@ void register_compare(CLI::App& app) {
       ->check(CLI::ExistingFile);
   sub->add_option("B", opts->b, "second surface")->required()->check(CLI::ExistingFile);
   sub->add_option("--texture", opts->texture, "curvature texture: " + texture_help())->capture_default_str();
-  sub->add_option("--smooth-time", opts->smooth_time,
+  auto* smooth_time = sub->add_option("--smooth-time", opts->smooth_time,
                   "heat-smoothing total time T in length^2 of the inputs (0: none; default: 5e-4 * area(A) / 4pi)");
   sub->add_option("--smooth-steps", opts->smooth_steps, "implicit Euler steps of the smoothing")
       ->check(CLI::Range(1, 10000))
@@ -188,9 +189,14 @@ void register_compare(CLI::App& app) {
   sub->add_option("--out", opts->out, "HDF5 file with textures, eigenpairs, maps and correlations");
   sub->add_option("--vtu", opts->vtu, "write PREFIX_A.vtu and PREFIX_B.vtu (textures, eigenfunctions, sphere map)");
   sub->add_option("--gifti", opts->gifti, "write PREFIX_A.func.gii and PREFIX_B.func.gii (the same fields)");
-  sub->callback([opts] {
-    if (opts->smooth_time < 0 && opts->smooth_time != -1)
-      throw UsageError(fmt::format("--smooth-time {} is negative (use 0 for no smoothing)", opts->smooth_time));
+  sub->callback([opts, smooth_time] {
+    // Given, it is used as given: nan, inf or a negative value (the unset marker -1 included) is
+    // refused, never replaced by the default.
+    if (smooth_time->count() > 0 && !(std::isfinite(opts->smooth_time) && opts->smooth_time >= 0))
+      throw UsageError(fmt::format(
+          "--smooth-time {}: the smoothing time must be a finite length^2 >= 0 (0: none; leave the option out for "
+          "the default 5e-4 area(A)/4pi)",
+          opts->smooth_time));
     run_compare(*opts);
   });
 }

@@ -3,7 +3,8 @@
 # and `study --out` check every output before any work: a device node, a FIFO, a folder (a file
 # for study), an input, another output: exit 2 naming the option, nothing replaced; a missing or
 # unwritable folder, or a regular file as study's folder (as tests/cli/unwritable.sh): exit 1. And (4) thread counts: `mesh --threads` and `study --jobs` beyond
-# max(256, 4 x hardware threads) are usage errors (exit 2) naming the option.
+# max(256, 4 x hardware threads) are usage errors (exit 2) naming the option; `compare
+# --smooth-time` nan, inf or negative is refused (exit 2), not replaced by the default.
 source "$(dirname "$0")/common.sh"
 cd "$SCRATCH"
 expect_exit 0 "mesh" -- "$CF" mesh ellipsoid --axes 1,0.8,0.65 --size 0.3 --algorithm delaunay -o ell.mesh
@@ -68,6 +69,12 @@ expect_out "does not exist" "missing folder named"
 [ -e w_A.vtu ] && { echo "FAIL: a refused compare wrote w_A.vtu"; fail=1; }
 untouched "compare"
 
+# ---- compare --smooth-time: a given value is used or refused, never replaced by the default
+for v in nan -1 inf -0.5; do
+  expect_exit 2 "compare --smooth-time $v" -- "${CMP[@]}" --smooth-time "$v"
+  expect_out "--smooth-time $v: the smoothing time must be a finite length^2 >= 0" "value named"
+done
+
 # ---- study --out (a folder; checked before any member runs)
 printf '[study]\nname = "t"\n[mesh]\npath = "ell.mesh"\n' > s.toml
 expect_exit 1 "study --out a regular file" -- "$CF" study --out plain_file --quiet --no-figures
@@ -85,12 +92,28 @@ expect_out "is not a folder, so the output folder cannot be created there" "the 
 printf '[study]\nout = "plain_file"\n[mesh]\npath = "ell.mesh"\n' > out_file.toml
 expect_exit 1 "study: [study] out a file" -- "$CF" study out_file.toml --quiet --no-figures
 expect_out "[study] out plain_file is a file" "the config key named"
-if [ "$(id -u)" != 0 ]; then
-  mkdir ro && chmod 555 ro
-  expect_exit 1 "study --out in a read-only folder" -- "$CF" study --out ro/s --quiet --no-figures
-  expect_out "is not writable" "read-only folder named"
+# A read-only folder (root may write everywhere: then as the user nobody, when su allows it).
+mkdir ro && chmod 555 ro
+cp ell.mesh ro/ell.mesh
+expect_exit 0 "a result to analyse" -- "$CF" simulate ell.mesh --out ro_run.h5 --steps 2 --quiet
+cp ro_run.h5 ro/run.h5
+as_user=()
+if [ "$(id -u)" = 0 ]; then
+  if su nobody -s /bin/sh -c "test -x '$CF'" 2>/dev/null; then as_user=(su nobody -s /bin/sh -c); else as_user=(none); fi
+fi
+if [ "${as_user[0]:-}" = none ]; then
+  echo "SKIP part: root, and su nobody is not available"
 else
-  echo "SKIP part: root may write every folder"
+  run_ro() { if [ ${#as_user[@]} -gt 0 ]; then "${as_user[@]}" "$*"; else sh -c "$*"; fi; }
+  expect_exit 1 "study --out in a read-only folder" -- run_ro "'$CF' study --out ro/s --quiet --no-figures"
+  expect_out "is not writable" "read-only folder named"
+  expect_exit 1 "mesh -o in a read-only folder" -- run_ro "'$CF' mesh from-surface ro/ell.mesh -o ro/out.mesh"
+  expect_out "-o ro/out.mesh: the folder 'ro' is not writable" "folder and option named"
+  expect_exit 1 "analyze a file in a read-only folder" -- run_ro "'$CF' analyze ro/run.h5"
+  expect_out "copy the file to a writable folder and analyse the copy" "analyze's own remedy"
+  grep -qF -- "--out" <<<"$OUT" && { echo "FAIL: analyze names an --out it does not have: $OUT"; fail=1; }
+  [ -e ro/s ] || [ -e ro/out.mesh ] && { echo "FAIL: a refused command wrote into ro/"; fail=1; }
+  cmp -s ro/run.h5 ro_run.h5 && pass_count=$((pass_count + 1)) || { echo "FAIL: analyze changed ro/run.h5"; fail=1; }
 fi
 [ -s plain_file ] && { echo "FAIL: plain_file changed"; fail=1; }
 untouched "study"
