@@ -172,8 +172,9 @@ void register_compare(CLI::App& app) {
       ->check(CLI::ExistingFile);
   sub->add_option("B", opts->b, "second surface")->required()->check(CLI::ExistingFile);
   sub->add_option("--texture", opts->texture, "curvature texture: " + texture_help())->capture_default_str();
-  auto* smooth_time = sub->add_option("--smooth-time", opts->smooth_time,
-                  "heat-smoothing total time T in length^2 of the inputs (0: none; default: 5e-4 * area(A) / 4pi)");
+  auto* smooth_time =
+      sub->add_option("--smooth-time", opts->smooth_time,
+                      "heat-smoothing total time T in length^2 of the inputs (0: none; default: 5e-4 * area(A) / 4pi)");
   sub->add_option("--smooth-steps", opts->smooth_steps, "implicit Euler steps of the smoothing")
       ->check(CLI::Range(1, 10000))
       ->capture_default_str();
