@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -19,6 +20,7 @@
 #include "host/cli/commands.hpp"
 #include "host/core/atomic_file.hpp"
 #include "host/core/error.hpp"
+#include "host/core/output_path.hpp"
 #include "host/io/surface_io.hpp"
 #include "host/io/vtu.hpp"
 #include "host/output/comparison.hpp"
@@ -89,9 +91,15 @@ void run_compare(const CompareCli& c) {
     throw UsageError(
         fmt::format("--eigenpairs {} is too few: the selection looks at u1..u{}, so at least {} are needed",
                     c.eigenpairs, opt.selection.last, opt.selection.last + 1));
-  for (const std::string& p : {c.out, c.vtu.empty() ? std::string() : c.vtu + "_A.vtu",
-                               c.gifti.empty() ? std::string() : c.gifti + "_A.func.gii"})
-    if (!p.empty()) check_writable(p);
+  // Every output refused up front (a device, a folder, an input, another output, a folder that is
+  // not writable), before the surfaces are read.
+  std::vector<CommandPath> outputs;
+  if (!c.out.empty()) outputs.push_back({c.out, "--out", ""});
+  for (const char* side : {"_A.vtu", "_B.vtu"})
+    if (!c.vtu.empty()) outputs.push_back({c.vtu + side, "--vtu", "choose another --vtu PREFIX"});
+  for (const char* side : {"_A.func.gii", "_B.func.gii"})
+    if (!c.gifti.empty()) outputs.push_back({c.gifti + side, "--gifti", "choose another --gifti PREFIX"});
+  check_output_paths(outputs, {{c.a, "A", ""}, {c.b, "B", ""}});
 
   SurfaceMesh A = read_surface(c.a), B = read_surface(c.b);
   if (A.source.empty()) A.source = c.a;
@@ -164,8 +172,9 @@ void register_compare(CLI::App& app) {
       ->check(CLI::ExistingFile);
   sub->add_option("B", opts->b, "second surface")->required()->check(CLI::ExistingFile);
   sub->add_option("--texture", opts->texture, "curvature texture: " + texture_help())->capture_default_str();
-  sub->add_option("--smooth-time", opts->smooth_time,
-                  "heat-smoothing total time T in length^2 of the inputs (0: none; default: 5e-4 * area(A) / 4pi)");
+  auto* smooth_time =
+      sub->add_option("--smooth-time", opts->smooth_time,
+                      "heat-smoothing total time T in length^2 of the inputs (0: none; default: 5e-4 * area(A) / 4pi)");
   sub->add_option("--smooth-steps", opts->smooth_steps, "implicit Euler steps of the smoothing")
       ->check(CLI::Range(1, 10000))
       ->capture_default_str();
@@ -181,9 +190,14 @@ void register_compare(CLI::App& app) {
   sub->add_option("--out", opts->out, "HDF5 file with textures, eigenpairs, maps and correlations");
   sub->add_option("--vtu", opts->vtu, "write PREFIX_A.vtu and PREFIX_B.vtu (textures, eigenfunctions, sphere map)");
   sub->add_option("--gifti", opts->gifti, "write PREFIX_A.func.gii and PREFIX_B.func.gii (the same fields)");
-  sub->callback([opts] {
-    if (opts->smooth_time < 0 && opts->smooth_time != -1)
-      throw UsageError(fmt::format("--smooth-time {} is negative (use 0 for no smoothing)", opts->smooth_time));
+  sub->callback([opts, smooth_time] {
+    // Given, it is used as given: nan, inf or a negative value (the unset marker -1 included) is
+    // refused, never replaced by the default.
+    if (smooth_time->count() > 0 && !(std::isfinite(opts->smooth_time) && opts->smooth_time >= 0))
+      throw UsageError(fmt::format(
+          "--smooth-time {}: the smoothing time must be a finite length^2 >= 0 (0: none; leave the option out for "
+          "the default 5e-4 area(A)/4pi)",
+          opts->smooth_time));
     run_compare(*opts);
   });
 }
