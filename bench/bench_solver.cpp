@@ -4,8 +4,13 @@
 // figures wanted are rates per thread and per CPU-second, printed as greppable lines).
 //
 //   bench_solver [--smoke] [--sizes 1e5,1e6] [--threads 1,2] [--variants block,element,atomic,thread-buffers]
-//                [--seconds S] [--grid] [--isa avx512|avx2|baseline] [--min-tets-per-thread N] [--block-size B]
-//                [--rounds R]
+//                [--seconds S] [--grid] [--isa avx512|avx2|baseline[,...]] [--min-tets-per-thread N]
+//                [--block-size B] [--rounds R]
+//
+// --isa takes a list; with --rounds every round runs each ISA (one Simulation each) and the
+// ISA_RATIO lines give the per-round rate of each ISA over the first listed one, e.g.
+// `--isa baseline,avx2 --rounds 8` prints avx2/baseline. An ISA the CPU lacks falls back
+// (isa= in the output names the kernels that ran).
 //
 // Mesh (default): cf::generate_ellipsoid (gmsh HXT, uniform h) with semi-axes (1, 0.8, 0.7),
 // h chosen so that the tet count is within ~5 % of the requested one (the regular-tet
@@ -24,6 +29,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -114,50 +120,76 @@ int step_for_seconds(cf::GrowthSolver& s, double seconds, int chunk, double* wal
 
 }  // namespace
 
-/// --rounds R: one Simulation, R rounds; each round runs every thread count for `seconds` of
-/// wall time, one after the other. On a shared machine the load drifts between runs of
-/// seconds; rates measured alternately inside one round see the same load, so the per-round
-/// ratio (median over rounds) is the robust speed-up figure; best = the least disturbed round.
-void interleaved_rounds(const cf::TetMesh& mesh, const cf::TetSurface& surf, const cf::SimConfig& cfg,
-                        const std::string& vname, const std::vector<int>& threads, int rounds, double seconds) {
+/// --rounds R: one Simulation per ISA, R rounds; each round runs every ISA x thread count for
+/// `seconds` of wall time, one after the other. On a shared machine the load drifts between runs
+/// of seconds; rates measured alternately inside one round see the same load, so the per-round
+/// ratio (median over rounds) is the robust figure for both the thread speed-up and the ISA
+/// speed-up; best = the least disturbed round.
+void interleaved_rounds(const cf::TetMesh& mesh, const cf::TetSurface& surf, const cf::SimConfig& cfg0,
+                        const std::vector<std::string>& isas, const std::string& vname, const std::vector<int>& threads,
+                        int rounds, double seconds) {
   const double T = mesh.num_tets();
   omp_set_num_threads(*std::max_element(threads.begin(), threads.end()));
-  cf::Simulation sim(mesh, surf, cfg);
-  auto& s = sim.solver();
-  s.step(3);
-  std::vector<std::vector<double>> rate(threads.size()), ratio(threads.size());
+  std::vector<std::unique_ptr<cf::Simulation>> sims;
+  for (const auto& isa : isas) {
+    cf::SimConfig cfg = cfg0;
+    cfg.solver.allow_avx512 = isa == "avx512";
+    cfg.solver.allow_avx2 = isa != "baseline";
+    sims.push_back(std::make_unique<cf::Simulation>(mesh, surf, cfg));
+    sims.back()->solver().step(3);
+  }
+  const size_t ni = isas.size(), nt = threads.size();
+  // rate[i][t]: rates of ISA i at thread count t, one per round
+  std::vector<std::vector<std::vector<double>>> rate(ni, std::vector<std::vector<double>>(nt));
+  std::vector<std::vector<std::vector<double>>> ratio = rate, isa_ratio = rate;
   for (int r = 0; r < rounds; ++r) {
-    std::vector<double> this_round(threads.size());
-    for (size_t i = 0; i < threads.size(); ++i) {
-      omp_set_num_threads(threads[i]);
-      s.step(1);
-      s.reset_phase_times();
-      double wall = 0;
-      const int steps = step_for_seconds(s, seconds, 2, &wall);
-      this_round[i] = T * steps / wall;
-      rate[i].push_back(this_round[i]);
-      const auto& pt = s.phase_times();
-      std::printf(
-          "ROUND %d tets=%d variant=%s threads=%d tet_steps_per_s=%.4g volumes_ns=%.2f forces_ns=%.2f "
-          "contact_ns=%.2f update_ns=%.2f\n",
-          r, mesh.num_tets(), vname.c_str(), threads[i], this_round[i], 1e9 * pt[Phase::Volumes] / (T * steps),
-          1e9 * pt[Phase::Forces] / (T * steps), 1e9 * pt[Phase::Contact] / (T * steps),
-          1e9 * (pt[Phase::Update] + pt[Phase::NodalJ]) / (T * steps));
-    }
-    for (size_t i = 0; i < threads.size(); ++i) ratio[i].push_back(this_round[i] / this_round[0]);
+    std::vector<std::vector<double>> this_round(ni, std::vector<double>(nt));
+    for (size_t t = 0; t < nt; ++t)
+      for (size_t i = 0; i < ni; ++i) {
+        auto& s = sims[i]->solver();
+        omp_set_num_threads(threads[t]);
+        s.step(1);
+        s.reset_phase_times();
+        double wall = 0;
+        const int steps = step_for_seconds(s, seconds, 2, &wall);
+        this_round[i][t] = T * steps / wall;
+        rate[i][t].push_back(this_round[i][t]);
+        const auto& pt = s.phase_times();
+        std::printf(
+            "ROUND %d tets=%d variant=%s isa=%s threads=%d tet_steps_per_s=%.4g volumes_ns=%.2f forces_ns=%.2f "
+            "contact_ns=%.2f update_ns=%.2f\n",
+            r, mesh.num_tets(), vname.c_str(), s.kernel_isa(), threads[t], this_round[i][t],
+            1e9 * pt[Phase::Volumes] / (T * steps), 1e9 * pt[Phase::Forces] / (T * steps),
+            1e9 * pt[Phase::Contact] / (T * steps), 1e9 * (pt[Phase::Update] + pt[Phase::NodalJ]) / (T * steps));
+      }
+    for (size_t i = 0; i < ni; ++i)
+      for (size_t t = 0; t < nt; ++t) {
+        ratio[i][t].push_back(this_round[i][t] / this_round[i][0]);
+        isa_ratio[i][t].push_back(this_round[i][t] / this_round[0][t]);
+      }
   }
   auto median = [](std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
   };
-  const double best0 = *std::max_element(rate[0].begin(), rate[0].end());
-  for (size_t i = 0; i < threads.size(); ++i) {
-    const double best = *std::max_element(rate[i].begin(), rate[i].end());
-    std::printf(
-        "SCALING tets=%d variant=%s threads=%d rounds=%d best=%.4g median=%.4g best_per_thread=%.4g "
-        "speedup_of_best=%.3f median_round_speedup=%.3f (vs threads=%d)\n",
-        mesh.num_tets(), vname.c_str(), threads[i], rounds, best, median(rate[i]), best / threads[i], best / best0,
-        median(ratio[i]), threads[0]);
+  auto best = [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); };
+  auto worst = [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); };
+  for (size_t i = 0; i < ni; ++i) {
+    const char* name = sims[i]->solver().kernel_isa();
+    for (size_t t = 0; t < nt; ++t)
+      std::printf(
+          "SCALING tets=%d variant=%s isa=%s threads=%d rounds=%d best=%.4g median=%.4g best_per_thread=%.4g "
+          "speedup_of_best=%.3f median_round_speedup=%.3f (vs threads=%d)\n",
+          mesh.num_tets(), vname.c_str(), name, threads[t], rounds, best(rate[i][t]), median(rate[i][t]),
+          best(rate[i][t]) / threads[t], best(rate[i][t]) / best(rate[i][0]), median(ratio[i][t]), threads[0]);
+    if (i == 0) continue;
+    // the ISA speed-up: rate of this ISA over the first listed one, per round (same load)
+    for (size_t t = 0; t < nt; ++t)
+      std::printf(
+          "ISA_RATIO tets=%d variant=%s isa=%s vs=%s threads=%d rounds=%d median_round_ratio=%.3f min=%.3f max=%.3f "
+          "ratio_of_best=%.3f\n",
+          mesh.num_tets(), vname.c_str(), name, sims[0]->solver().kernel_isa(), threads[t], rounds,
+          median(isa_ratio[i][t]), worst(isa_ratio[i][t]), best(isa_ratio[i][t]), best(rate[i][t]) / best(rate[0][t]));
   }
   std::fflush(stdout);
 }
@@ -165,7 +197,7 @@ void interleaved_rounds(const cf::TetMesh& mesh, const cf::TetSurface& surf, con
 int main(int argc, char** argv) {
   cf::tune_allocator_for_large_arrays();
   bool smoke = false, use_gmsh = true;
-  std::string isa = "avx512";
+  std::vector<std::string> isas = {"avx512"};
   long min_tets_per_thread = 0;
   long block_size = 0;  // 0: the solver default
   std::vector<double> sizes = {1e5, 1e6};
@@ -189,9 +221,9 @@ int main(int argc, char** argv) {
     else if (a == "--gmsh")
       use_gmsh = true;
     else if (a == "--isa")
-      isa = next();
+      isas = split(next());
     else if (a == "--baseline-isa")
-      isa = "baseline";
+      isas = {"baseline"};
     else if (a == "--min-tets-per-thread")
       min_tets_per_thread = std::stol(next());
     else if (a == "--block-size")
@@ -213,6 +245,12 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  for (const auto& isa : isas)
+    if (isa != "avx512" && isa != "avx2" && isa != "baseline") {
+      std::fprintf(stderr, "bench_solver: unknown --isa %s (give avx512, avx2 or baseline, comma-separated)\n",
+                   isa.c_str());
+      return 2;
+    }
   if (smoke) {
     sizes = {3e3};
     seconds = 0.05;
@@ -243,8 +281,6 @@ int main(int argc, char** argv) {
           std::fprintf(stderr, "bench_solver: unknown variant %s\n", vname.c_str());
           return 2;
         }
-        cfg.solver.allow_avx512 = isa == "avx512";
-        cfg.solver.allow_avx2 = isa != "baseline";
         cfg.solver.min_tets_per_thread = static_cast<cf::index_t>(min_tets_per_thread);
         if (block_size > 0) cfg.solver.block_size = static_cast<cf::index_t>(block_size);
         // mesh spacing of the normalised mesh: mean surface edge length
@@ -255,40 +291,44 @@ int main(int argc, char** argv) {
         cfg.solver.a = el / static_cast<double>(F.rows());
         cfg.solver.growth.H0 = std::max(0.042, 2.5 * cfg.solver.a);
         if (rounds > 0) {
-          interleaved_rounds(mesh, surf, cfg, vname, threads, rounds, seconds);
+          interleaved_rounds(mesh, surf, cfg, isas, vname, threads, rounds, seconds);
           continue;
         }
-        for (int nt : threads) {
-          omp_set_num_threads(nt);
-          cf::Simulation sim(mesh, surf, cfg);
-          auto& s = sim.solver();
-          s.step(3);  // warm-up (first contact rebuilds, page faults)
-          s.reset_phase_times();
-          const double c0 = cpu_seconds();
-          double wall = 0;
-          const int steps = step_for_seconds(s, seconds, 5, &wall);
-          const double cpu = cpu_seconds() - c0;
-          const auto& pt = s.phase_times();
-          const double tot = pt.total() > 0 ? pt.total() : 1;
-          const double rate = T * steps / wall;
-          const int used = min_tets_per_thread > 0
-                               ? std::max(1, std::min<int>(nt, static_cast<int>(mesh.num_tets() / min_tets_per_thread)))
-                               : nt;
-          std::printf(
-              "PERFORMANCE tets=%d variant=%s threads=%d used=%d isa=%s colours=%d steps=%d tet_steps_per_s=%.4g "
-              "per_thread=%.4g per_cpu_s=%.4g bytes_per_tet=%.1f volumes=%.1f%% nodal=%.1f%% forces=%.1f%% "
-              "contact=%.1f%% update=%.1f%% rebuild=%.1f%% rebuilds=%d inverted=%d pairs_per_surf_vert=%.2f "
-              "estimate_over_state_bytes=%.3f\n",
-              mesh.num_tets(), vname.c_str(), nt, used, s.kernel_isa(), s.schedule().num_colours(), steps, rate,
-              rate / used, T * steps / cpu, static_cast<double>(s.state_bytes()) / T, 100 * pt[Phase::Volumes] / tot,
-              100 * pt[Phase::NodalJ] / tot, 100 * pt[Phase::Forces] / tot, 100 * pt[Phase::Contact] / tot,
-              100 * pt[Phase::Update] / tot, 100 * pt[Phase::Rebuild] / tot, s.contact().num_rebuilds(),
-              s.stats().inverted, static_cast<double>(s.contact().num_pairs()) / surf.surface.num_vertices(),
-              static_cast<double>(
-                  cf::estimate_solver_bytes(mesh.num_nodes(), mesh.num_tets(), surf.surface.num_vertices())) /
-                  static_cast<double>(s.state_bytes()));
-          std::fflush(stdout);
-        }
+        for (const auto& isa : isas)
+          for (int nt : threads) {
+            cfg.solver.allow_avx512 = isa == "avx512";
+            cfg.solver.allow_avx2 = isa != "baseline";
+            omp_set_num_threads(nt);
+            cf::Simulation sim(mesh, surf, cfg);
+            auto& s = sim.solver();
+            s.step(3);  // warm-up (first contact rebuilds, page faults)
+            s.reset_phase_times();
+            const double c0 = cpu_seconds();
+            double wall = 0;
+            const int steps = step_for_seconds(s, seconds, 5, &wall);
+            const double cpu = cpu_seconds() - c0;
+            const auto& pt = s.phase_times();
+            const double tot = pt.total() > 0 ? pt.total() : 1;
+            const double rate = T * steps / wall;
+            const int used =
+                min_tets_per_thread > 0
+                    ? std::max(1, std::min<int>(nt, static_cast<int>(mesh.num_tets() / min_tets_per_thread)))
+                    : nt;
+            std::printf(
+                "PERFORMANCE tets=%d variant=%s threads=%d used=%d isa=%s colours=%d steps=%d tet_steps_per_s=%.4g "
+                "per_thread=%.4g per_cpu_s=%.4g bytes_per_tet=%.1f volumes=%.1f%% nodal=%.1f%% forces=%.1f%% "
+                "contact=%.1f%% update=%.1f%% rebuild=%.1f%% rebuilds=%d inverted=%d pairs_per_surf_vert=%.2f "
+                "estimate_over_state_bytes=%.3f\n",
+                mesh.num_tets(), vname.c_str(), nt, used, s.kernel_isa(), s.schedule().num_colours(), steps, rate,
+                rate / used, T * steps / cpu, static_cast<double>(s.state_bytes()) / T, 100 * pt[Phase::Volumes] / tot,
+                100 * pt[Phase::NodalJ] / tot, 100 * pt[Phase::Forces] / tot, 100 * pt[Phase::Contact] / tot,
+                100 * pt[Phase::Update] / tot, 100 * pt[Phase::Rebuild] / tot, s.contact().num_rebuilds(),
+                s.stats().inverted, static_cast<double>(s.contact().num_pairs()) / surf.surface.num_vertices(),
+                static_cast<double>(
+                    cf::estimate_solver_bytes(mesh.num_nodes(), mesh.num_tets(), surf.surface.num_vertices())) /
+                    static_cast<double>(s.state_bytes()));
+            std::fflush(stdout);
+          }
       }
     }
   } catch (const std::exception& e) {

@@ -1,5 +1,6 @@
 // Bodies of the batch element kernels (see elem_kernels.hpp). Included inside a namespace by
-// solver.cpp, once per instruction-set build; no include guard on purpose.
+// solver.cpp, once per instruction-set build; no include guard on purpose. The namespace
+// provides kernel_inv_cbrt(x) = x^-1/3 (inv_cbrt_vec or its conversion-free twin: same bits).
 
 /// Element volumes and growth, scattered to nodes:
 ///   vn[i]  += v_e / 4       (v_e = det A / 6, current volume)
@@ -186,7 +187,7 @@ inline void forces_for_elem_batch(const ElemArrays& E, const real_t* x, const re
     // a select: GCC does not if-convert a select that feeds the float->int conversions below.
     const real_t Js = fr * J + (1.0 - fr);
     const real_t trB = B00 + B11 + B22 + 3.0 * e2;
-    RegularInvariants inv_k{inv_cbrt_vec(Js), trB, 0.0};
+    RegularInvariants inv_k{kernel_inv_cbrt(Js), trB, 0.0};
     if constexpr (Law::kUsesI2) {
       const real_t b00 = B00 + e2, b11 = B11 + e2, b22 = B22 + e2;
       inv_k.I2 = 0.5 * (trB * trB - (b00 * b00 + b11 * b11 + b22 * b22 + 2.0 * (B01 * B01 + B02 * B02 + B12 * B12)));

@@ -129,19 +129,39 @@ GrowthSolver::GrowthSolver(const SolverMesh& m, const SolverParams& params) : p_
 
 // ------------------------------------------------------------------ element batch kernels
 
+// Each build names its x^-1/3 (elem_kernels.inl calls kernel_inv_cbrt): the same bits in all.
+#if !defined(__x86_64__) && !defined(__clang__)
+// Other architectures (aarch64: NEON, 2 doubles per vector) build the baseline code only, and
+// it vectorises there once the selects can be if-converted: no-trapping-math, as for AVX2
+// below (the same values, no masked arithmetic in NEON either).
+#pragma GCC push_options
+#pragma GCC optimize("no-trapping-math")
+#endif
 namespace kbase {
+CF_SIMD_INLINE real_t kernel_inv_cbrt(real_t x) { return inv_cbrt_vec(x); }
 #include "kernels/elem_kernels.inl"
 }  // namespace kbase
+#if !defined(__x86_64__) && !defined(__clang__)
+#pragma GCC pop_options
+#endif
 
+#if defined(__x86_64__)
 // The ISA variants use GCC's target/optimize pragmas. clang (used only for the TSan and fuzz
 // builds, scripts/test.sh) has no such pragmas: there the three namespaces are the baseline code.
 #if !defined(__clang__)
 #pragma GCC push_options
 #pragma GCC target("avx2")
 // AVX2 without FMA (CI machines without AVX-512); no contraction either way.
-#pragma GCC optimize("fp-contract=off")
+// no-trapping-math: without it GCC does not if-convert the loops' selects (the operations
+// that the select guards "could trap", and AVX2 has no masked arithmetic to hide them), and
+// leaves both element loops scalar ("control flow in loop"). It changes no value: IEEE
+// results are the same, only the floating-point exception flags, which nothing reads, may be
+// raised by operations of lanes a select then discards.
+#pragma GCC optimize("fp-contract=off", "no-trapping-math")
 #endif
 namespace kavx2 {
+// AVX2 has no int64 <-> double conversions: the same guess without them
+CF_SIMD_INLINE real_t kernel_inv_cbrt(real_t x) { return inv_cbrt_vec_avx2(x); }
 #include "kernels/elem_kernels.inl"
 }  // namespace kavx2
 #if !defined(__clang__)
@@ -154,13 +174,20 @@ namespace kavx2 {
 #pragma GCC optimize("fp-contract=off")
 #endif
 namespace kavx512 {
+CF_SIMD_INLINE real_t kernel_inv_cbrt(real_t x) { return inv_cbrt_vec(x); }
 #include "kernels/elem_kernels.inl"
 }  // namespace kavx512
 #if !defined(__clang__)
 #pragma GCC pop_options
 #endif
+#else
+// not x86-64: no AVX builds; the run-time selection never picks them (cpu_has_* are false)
+namespace kavx2 = kbase;
+namespace kavx512 = kbase;
+#endif
 
 namespace {
+#if defined(__x86_64__)
 bool cpu_has_avx512() {
   __builtin_cpu_init();
   return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl");
@@ -169,6 +196,10 @@ bool cpu_has_avx2() {
   __builtin_cpu_init();
   return __builtin_cpu_supports("avx2");
 }
+#else
+bool cpu_has_avx512() { return false; }
+bool cpu_has_avx2() { return false; }
+#endif
 
 }  // namespace
 
