@@ -1,6 +1,9 @@
 // Bodies of the batch element kernels (see elem_kernels.hpp). Included inside a namespace by
 // solver.cpp, once per instruction-set build; no include guard on purpose. The namespace
-// provides kernel_inv_cbrt(x) = x^-1/3 (inv_cbrt_vec or its conversion-free twin: same bits).
+// provides kernel_inv_cbrt(x) = x^-1/3 (inv_cbrt_vec or its conversion-free twin: same bits)
+// and kVolumesGatherInSimdLoop: the volume kernel gathers the corners inside its simd loop
+// (AVX2: GCC builds the vectors from scalar loads, measured faster) or into a local buffer
+// first (baseline, AVX-512: as measured there; both give the same values).
 
 /// Element volumes and growth, scattered to nodes:
 ///   vn[i]  += v_e / 4       (v_e = det A / 6, current volume)
@@ -13,13 +16,14 @@ inline void volumes_for_elem_batch(const ElemArrays& E, const real_t* x, index_t
   alignas(64) real_t X[12][kElemBatch];
   alignas(64) real_t ov[kElemBatch], ov0[kElemBatch];
   const index_t* tt = E.tets + 4 * static_cast<std::size_t>(e0);
-  for (index_t k = 0; k < nb; ++k)
-    for (int a = 0; a < 4; ++a) {
-      const real_t* xp = x + 3 * static_cast<std::size_t>(tt[4 * k + a]);
-      X[3 * a][k] = xp[0];
-      X[3 * a + 1][k] = xp[1];
-      X[3 * a + 2][k] = xp[2];
-    }
+  if constexpr (!kVolumesGatherInSimdLoop)
+    for (index_t k = 0; k < nb; ++k)
+      for (int a = 0; a < 4; ++a) {
+        const real_t* xp = x + 3 * static_cast<std::size_t>(tt[4 * k + a]);
+        X[3 * a][k] = xp[0];
+        X[3 * a + 1][k] = xp[1];
+        X[3 * a + 2][k] = xp[2];
+      }
   const std::size_t o = static_cast<std::size_t>(e0);
   const real_t* v0 = E.v0 + o;
   const real_t* yb = E.ybar + o;
@@ -28,9 +32,17 @@ inline void volumes_for_elem_batch(const ElemArrays& E, const real_t* x, index_t
   real_t* gmm = E.gm + o;
 #pragma omp simd
   for (index_t k = 0; k < nb; ++k) {
-    const real_t a00 = X[3][k] - X[0][k], a10 = X[4][k] - X[1][k], a20 = X[5][k] - X[2][k];
-    const real_t a01 = X[6][k] - X[0][k], a11 = X[7][k] - X[1][k], a21 = X[8][k] - X[2][k];
-    const real_t a02 = X[9][k] - X[0][k], a12 = X[10][k] - X[1][k], a22 = X[11][k] - X[2][k];
+    real_t a00, a10, a20, a01, a11, a21, a02, a12, a22;
+    if constexpr (kVolumesGatherInSimdLoop) {
+      const index_t n0 = 3 * tt[4 * k], n1 = 3 * tt[4 * k + 1], n2 = 3 * tt[4 * k + 2], n3 = 3 * tt[4 * k + 3];
+      a00 = x[n1] - x[n0], a10 = x[n1 + 1] - x[n0 + 1], a20 = x[n1 + 2] - x[n0 + 2];
+      a01 = x[n2] - x[n0], a11 = x[n2 + 1] - x[n0 + 1], a21 = x[n2 + 2] - x[n0 + 2];
+      a02 = x[n3] - x[n0], a12 = x[n3 + 1] - x[n0 + 1], a22 = x[n3 + 2] - x[n0 + 2];
+    } else {
+      a00 = X[3][k] - X[0][k], a10 = X[4][k] - X[1][k], a20 = X[5][k] - X[2][k];
+      a01 = X[6][k] - X[0][k], a11 = X[7][k] - X[1][k], a21 = X[8][k] - X[2][k];
+      a02 = X[9][k] - X[0][k], a12 = X[10][k] - X[1][k], a22 = X[11][k] - X[2][k];
+    }
     const real_t det = a00 * (a11 * a22 - a12 * a21) - a01 * (a10 * a22 - a12 * a20) + a02 * (a10 * a21 - a11 * a20);
     const real_t gm = growth.cortex_indicator(yb[k], gb[k]);
     const real_t g = growth.factor(gm);

@@ -139,6 +139,7 @@ GrowthSolver::GrowthSolver(const SolverMesh& m, const SolverParams& params) : p_
 #endif
 namespace kbase {
 CF_SIMD_INLINE real_t kernel_inv_cbrt(real_t x) { return inv_cbrt_vec(x); }
+inline constexpr bool kVolumesGatherInSimdLoop = false;
 #include "kernels/elem_kernels.inl"
 }  // namespace kbase
 #if !defined(__x86_64__) && !defined(__clang__)
@@ -162,6 +163,7 @@ CF_SIMD_INLINE real_t kernel_inv_cbrt(real_t x) { return inv_cbrt_vec(x); }
 namespace kavx2 {
 // AVX2 has no int64 <-> double conversions: the same guess without them
 CF_SIMD_INLINE real_t kernel_inv_cbrt(real_t x) { return inv_cbrt_vec_avx2(x); }
+inline constexpr bool kVolumesGatherInSimdLoop = true;
 #include "kernels/elem_kernels.inl"
 }  // namespace kavx2
 #if !defined(__clang__)
@@ -175,6 +177,7 @@ CF_SIMD_INLINE real_t kernel_inv_cbrt(real_t x) { return inv_cbrt_vec_avx2(x); }
 #endif
 namespace kavx512 {
 CF_SIMD_INLINE real_t kernel_inv_cbrt(real_t x) { return inv_cbrt_vec(x); }
+inline constexpr bool kVolumesGatherInSimdLoop = false;
 #include "kernels/elem_kernels.inl"
 }  // namespace kavx512
 #if !defined(__clang__)
