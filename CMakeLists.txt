@@ -8,6 +8,7 @@ option(CORTEXFOLD_BUILD_BENCH "Build bench/ (Google Benchmark); also registered 
 option(CORTEXFOLD_WITH_MPI "Build the MPI study driver (OpenMPI from Debian; off when MPI is not found)" ON)
 option(CORTEXFOLD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(CORTEXFOLD_WERROR "Treat warnings in project code as errors" ON)
+option(CORTEXFOLD_KERNELS_ONLY "Only kernels/ and tests/kernels (the aarch64 cross build; cmake/kernels_only.cmake)" OFF)
 set(CORTEXFOLD_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
     "Folder holding the read-only shared data (data/, docs/); tests that need it skip when absent")
 
@@ -21,6 +22,11 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # No -ffast-math anywhere: the solver's determinism tests compare bits, and the analysis
 # relies on IEEE NaN semantics for its statuses.
+
+if(CORTEXFOLD_KERNELS_ONLY)
+  include(cmake/kernels_only.cmake)
+  return()
+endif()
 
 # ---------------------------------------------------------------- dependencies
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

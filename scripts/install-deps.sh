@@ -18,6 +18,8 @@ PKGS=(
   clang libclang-rt-14-dev libomp-14-dev
   # format and tidy stages (scripts/check-format.sh, scripts/check-tidy.sh)
   clang-format clang-tidy
+  # aarch64 stage (scripts/test-aarch64.sh): cross compiler, user-mode emulator, GoogleTest sources
+  g++-aarch64-linux-gnu qemu-user-static googletest
   openmpi-bin libopenmpi-dev
   slurm-wlm munge
 )
