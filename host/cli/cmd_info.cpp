@@ -1,11 +1,13 @@
 // `cortexfold info FILE`: what a mesh or surface file holds, checked.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 
 #include "host/cli/commands.hpp"
 #include "host/core/error.hpp"
+#include "host/io/freesurfer.hpp"
 #include "host/io/mesh_io.hpp"
 #include "host/io/surface_io.hpp"
 #include "host/mesh/normalize.hpp"
@@ -64,10 +66,73 @@ void info_volume(const std::string& path) {
   fmt::print("estimated spacing a (normalised, (mean + min surface edge)/2): {:.6g}\n", estimate_spacing(norm));
 }
 
+// What the file says about anatomy and frame (GIFTI metadata, FreeSurfer creation line and
+// volume geometry) and, for a FreeSurfer surface, the morph files of its hemisphere next to it.
+void print_surface_metadata(const std::string& path, const SurfaceMetadata& m, index_t nv) {
+  if (m.format == SurfaceFormat::FreeSurfer) fmt::print("format: FreeSurfer triangle surface ({})\n", m.create_stamp);
+  if (!m.structure_primary.empty() || !m.structure_secondary.empty() || !m.geometric_type.empty()) {
+    fmt::print("anatomy: structure {}, secondary {}, geometric type {}\n",
+               m.structure_primary.empty() ? "-" : m.structure_primary,
+               m.structure_secondary.empty() ? "-" : m.structure_secondary,
+               m.geometric_type.empty() ? "-" : m.geometric_type);
+  }
+  if (m.has_transform) {
+    fmt::print("coordinate system: {} -> {}{}\n", m.data_space, m.transformed_space,
+               m.transform.isIdentity(0.0) ? " (identity)" : " (not applied)");
+  }
+  if (const auto& g = m.volume_geometry) {
+    fmt::print("volume geometry: valid = {}; filename = {}; volume {} x {} x {}; voxel size {:.6g} x {:.6g} x {:.6g}\n",
+               g->valid, g->filename, g->volume[0], g->volume[1], g->volume[2], g->voxelsize[0], g->voxelsize[1],
+               g->voxelsize[2]);
+    const auto o = m.ras_offset();
+    fmt::print("RAS offset (cras; scanner RAS = file coordinates + offset): ({:.10g}, {:.10g}, {:.10g}) mm\n", o[0],
+               o[1], o[2]);
+  }
+  if (m.format != SurfaceFormat::FreeSurfer) return;
+  const std::filesystem::path p(path);
+  const std::string name = p.filename().string();
+  if (name.size() < 4 || (name.rfind("lh.", 0) != 0 && name.rfind("rh.", 0) != 0)) return;
+  const std::filesystem::path dir = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
+  std::vector<std::string> morphs;
+  std::error_code ec;
+  for (const auto& de : std::filesystem::directory_iterator(dir, ec))
+    if (de.path().filename().string().rfind(name.substr(0, 3), 0) == 0 &&
+        freesurfer_file_kind(de.path().string()) == FreeSurferFileKind::Morph)
+      morphs.push_back(de.path().string());
+  std::sort(morphs.begin(), morphs.end());
+  for (const std::string& f : morphs) {
+    try {
+      const FreeSurferMorph mo = read_freesurfer_morph(f);
+      const bool fits = static_cast<index_t>(mo.values.size()) == nv;
+      fmt::print("morph file: {} ({} values{})\n", f, mo.values.size(),
+                 fits ? ", one per vertex" : fmt::format(", NOT one per vertex of the {} of this surface", nv));
+    } catch (const DataError& e) {
+      fmt::print("morph file: {} (unreadable: {})\n", f, e.what());
+    }
+  }
+}
+
+void info_morph(const std::string& path) {
+  const FreeSurferMorph m = read_freesurfer_morph(path);
+  fmt::print("file: {}\n", path);
+  fmt::print("FreeSurfer morph file ({} format): {} values (one per vertex), face count {}\n",
+             m.old_format ? "old" : "new", m.values.size(), m.faces);
+  if (m.values.empty()) return;
+  double lo = m.values[0], hi = m.values[0], sum = 0;
+  for (const double v : m.values) {
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+    sum += v;
+  }
+  fmt::print("min {:.6g}  max {:.6g}  mean {:.6g}\n", lo, hi, sum / static_cast<double>(m.values.size()));
+}
+
 void info_surface(const std::string& path) {
-  SurfaceMesh s = read_surface(path);
+  SurfaceMetadata meta;
+  SurfaceMesh s = read_surface(path, &meta);
   fmt::print("file: {}\n", path);
   fmt::print("surface: {} vertices, {} triangles\n", s.num_vertices(), s.num_faces());
+  print_surface_metadata(path, meta, s.num_vertices());
   print_bbox(s.V, "file units");
   std::string problem = check_closed_oriented_manifold(s);
   const index_t comps = count_components(s);
@@ -89,12 +154,16 @@ void register_info(CLI::App& app) {
   auto* sub = app.add_subcommand("info",
                                  "Describe a mesh or surface file: counts, bounding box, volume, surface, "
                                  "quality, estimated spacing");
-  sub->add_option("file", opt->path, "tet mesh (.mesh Netgen/Medit, .msh, .vtu) or surface (.off .stl .ply .gii)")
+  sub->add_option("file", opt->path,
+                  "tet mesh (.mesh Netgen/Medit, .msh, .vtu), surface (.off .stl .ply .gii, FreeSurfer lh.pial ...) "
+                  "or FreeSurfer morph file (lh.curv, lh.thickness, ...)")
       ->required();
   sub->callback([opt] {
     if (!std::filesystem::exists(opt->path)) throw IoError(opt->path + ": no such file");
     if (is_volume_mesh(opt->path))
       info_volume(opt->path);
+    else if (freesurfer_file_kind(opt->path) == FreeSurferFileKind::Morph)
+      info_morph(opt->path);
     else
       info_surface(opt->path);
   });

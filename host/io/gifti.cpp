@@ -28,7 +28,10 @@ namespace {
 
 struct GiftiArray {
   std::string intent;
-  std::string name;  ///< MetaData "Name"
+  std::string name;                                       ///< MetaData "Name"
+  std::vector<std::pair<std::string, std::string>> meta;  ///< every MetaData MD (Name, Value), trimmed
+  std::string data_space, transformed_space;              ///< CoordinateSystemTransformMatrix
+  std::vector<double> matrix;                             ///< its MatrixData (16 values) when present
   Scalar type{};
   std::vector<long long> dims;
   bool column_major = false;
@@ -61,6 +64,23 @@ struct GiftiArray {
 std::string trim(const std::string& s) {
   const std::size_t a = s.find_first_not_of(" \t\r\n"), b = s.find_last_not_of(" \t\r\n");
   return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
+}
+
+std::vector<std::pair<std::string, std::string>> read_metadata(const XmlElement* md) {
+  std::vector<std::pair<std::string, std::string>> out;
+  if (!md) return out;
+  for (const auto* m : md->children_named("MD")) {
+    const XmlElement* n = m->child("Name");
+    const XmlElement* v = m->child("Value");
+    if (n) out.emplace_back(trim(n->text), v ? trim(v->text) : std::string());
+  }
+  return out;
+}
+
+const std::string* find_meta(const std::vector<std::pair<std::string, std::string>>& meta, std::string_view key) {
+  for (const auto& [k, v] : meta)
+    if (k == key) return &v;
+  return nullptr;
 }
 
 // Running total of what the arrays decoded so far hold (the payload plus its values as doubles),
@@ -110,11 +130,23 @@ GiftiArray decode_array(const XmlElement& da, const std::string& file, DecodeBud
   }
   if (const std::string* o = da.attr("ArrayIndexingOrder")) g.column_major = *o == "ColumnMajorOrder";
   if (const std::string* e = da.attr("Endian")) g.big_endian = *e == "BigEndian";
-  if (const XmlElement* md = da.child("MetaData")) {
-    for (const auto* m : md->children_named("MD")) {
-      const XmlElement* n = m->child("Name");
-      const XmlElement* v = m->child("Value");
-      if (n && v && trim(n->text) == "Name") g.name = trim(v->text);
+  g.meta = read_metadata(da.child("MetaData"));
+  if (const std::string* nm = find_meta(g.meta, "Name")) g.name = *nm;
+  if (const XmlElement* cs = da.child("CoordinateSystemTransformMatrix")) {
+    if (const XmlElement* d = cs->child("DataSpace")) g.data_space = trim(d->text);
+    if (const XmlElement* t = cs->child("TransformedSpace")) g.transformed_space = trim(t->text);
+    // The matrix is reported, never applied; one that is not 16 numbers is left out rather than
+    // refused (the surface itself does not depend on it).
+    if (const XmlElement* m = cs->child("MatrixData")) {
+      io_detail::TokenReader tr(m->text, file, 0, m->text_line);
+      std::string_view tok;
+      double v = 0;
+      bool ok = true;
+      while (ok && tr.next(tok)) {
+        ok = g.matrix.size() < 16 && io_detail::fast_double(tok, v);
+        g.matrix.push_back(v);
+      }
+      if (!ok || g.matrix.size() != 16) g.matrix.clear();
     }
   }
   const std::string& enc = need("Encoding");
@@ -177,11 +209,13 @@ GiftiArray decode_array(const XmlElement& da, const std::string& file, DecodeBud
   return g;
 }
 
-std::vector<GiftiArray> read_arrays(const std::string& path) {
+std::vector<GiftiArray> read_arrays(const std::string& path,
+                                    std::vector<std::pair<std::string, std::string>>* file_meta = nullptr) {
   const std::string text = io_detail::read_whole_file(path);
   const XmlElement root = io_detail::parse_xml(text, path);
   if (root.name != "GIFTI")
     throw_data_error("bad-format", path, root.line, "root element is <" + root.name + ">, expected <GIFTI>");
+  if (file_meta) *file_meta = read_metadata(root.child("MetaData"));
   std::vector<GiftiArray> arrays;
   DecodeBudget budget;
   for (const XmlElement* da : root.children_named("DataArray")) arrays.push_back(decode_array(*da, path, budget));
@@ -198,8 +232,9 @@ std::vector<GiftiArray> read_arrays(const std::string& path) {
 
 }  // namespace
 
-SurfaceMesh read_gifti_surface(const std::string& path) {
-  const std::vector<GiftiArray> arrays = read_arrays(path);
+SurfaceMesh read_gifti_surface(const std::string& path, SurfaceMetadata* meta) {
+  std::vector<std::pair<std::string, std::string>> file_meta;
+  const std::vector<GiftiArray> arrays = read_arrays(path, &file_meta);
   const GiftiArray *P = nullptr, *T = nullptr;
   for (const auto& a : arrays) {
     if (a.intent != "NIFTI_INTENT_POINTSET" && a.intent != "NIFTI_INTENT_TRIANGLE") continue;
@@ -247,18 +282,45 @@ SurfaceMesh read_gifti_surface(const std::string& path) {
       s.F(static_cast<Eigen::Index>(f), static_cast<Eigen::Index>(k)) = static_cast<index_t>(v);
     }
   io_detail::check_surface_read(s, path);
+  if (meta) {
+    *meta = SurfaceMetadata{};
+    meta->format = SurfaceFormat::Gifti;
+    // The POINTSET array's metadata first (where the standard puts them), then the file's.
+    auto get = [&](std::string_view key) {
+      const std::string* v = find_meta(P->meta, key);
+      if (!v) v = find_meta(file_meta, key);
+      return v ? *v : std::string();
+    };
+    meta->structure_primary = get("AnatomicalStructurePrimary");
+    meta->structure_secondary = get("AnatomicalStructureSecondary");
+    meta->geometric_type = get("GeometricType");
+    meta->data_space = P->data_space;
+    meta->transformed_space = P->transformed_space;
+    meta->has_transform = P->matrix.size() == 16;
+    if (meta->has_transform)
+      for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) meta->transform(r, c) = P->matrix[static_cast<std::size_t>(4 * r + c)];
+  }
   return s;
 }
 
-std::vector<SurfaceTexture> read_gifti_textures(const std::string& path) {
+std::vector<SurfaceTexture> read_gifti_textures(const std::string& path, std::vector<GiftiTextureInfo>* info,
+                                                std::string* structure) {
   std::vector<SurfaceTexture> out;
-  for (const GiftiArray& a : read_arrays(path)) {
+  std::vector<std::pair<std::string, std::string>> file_meta;
+  if (info) info->clear();
+  for (const GiftiArray& a : read_arrays(path, &file_meta)) {
     if (a.dims.size() != 1) continue;
+    if (info) info->push_back({a.intent});
     SurfaceTexture t;
     t.name = a.name;
     t.values.resize(a.count());
     for (std::size_t k = 0; k < t.values.size(); ++k) t.values[k] = a.at(k);
     out.push_back(std::move(t));
+  }
+  if (structure) {
+    const std::string* v = find_meta(file_meta, "AnatomicalStructurePrimary");
+    *structure = v ? *v : std::string();
   }
   return out;
 }
@@ -279,15 +341,29 @@ std::string cdata(const std::string& s) {
   return r + "]]>";
 }
 
-std::string gifti_header(std::size_t narrays) {
+using MetaList = std::vector<std::pair<std::string, std::string>>;
+
+std::string metadata_xml(const MetaList& meta) {
+  if (meta.empty()) return "<MetaData/>\n";
+  std::string out = "<MetaData>\n";
+  for (const auto& [k, v] : meta) out += "<MD><Name>" + cdata(k) + "</Name><Value>" + cdata(v) + "</Value></MD>\n";
+  return out + "</MetaData>\n";
+}
+
+std::string gifti_header(std::size_t narrays, const MetaList& file_meta) {
   return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
          "<!DOCTYPE GIFTI SYSTEM \"http://www.nitrc.org/frs/download.php/115/gifti.dtd\">\n"
          "<GIFTI Version=\"1.0\" NumberOfDataArrays=\"" +
-         std::to_string(narrays) + "\">\n<MetaData/>\n<LabelTable/>\n";
+         std::to_string(narrays) + "\">\n" + metadata_xml(file_meta) + "<LabelTable/>\n";
 }
 
+struct CoordSys {
+  std::string data_space, transformed_space;
+  Eigen::Matrix4d m;
+};
+
 void append_array(std::string& out, const char* intent, const char* dtype, std::size_t dim0, int dim1,
-                  const std::string& payload_b64, const std::string& name, bool coordsys) {
+                  const std::string& payload_b64, const MetaList& meta, const CoordSys* coordsys) {
   out += "<DataArray Intent=\"";
   out += intent;
   out += "\" DataType=\"";
@@ -296,26 +372,136 @@ void append_array(std::string& out, const char* intent, const char* dtype, std::
          std::to_string(dim0) + "\"";
   if (dim1 > 0) out += " Dim1=\"" + std::to_string(dim1) + "\"";
   out += " Encoding=\"Base64Binary\" Endian=\"LittleEndian\" ExternalFileName=\"\" ExternalFileOffset=\"\">\n";
-  if (name.empty())
-    out += "<MetaData/>\n";
-  else
-    out += "<MetaData><MD><Name>" + cdata("Name") + "</Name><Value>" + cdata(name) + "</Value></MD></MetaData>\n";
+  out += metadata_xml(meta);
   if (coordsys) {
-    out += "<CoordinateSystemTransformMatrix><DataSpace>" + cdata("NIFTI_XFORM_UNKNOWN") +
-           "</DataSpace><TransformedSpace>" + cdata("NIFTI_XFORM_UNKNOWN") +
-           "</TransformedSpace><MatrixData>1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1</MatrixData>"
-           "</CoordinateSystemTransformMatrix>\n";
+    out += "<CoordinateSystemTransformMatrix><DataSpace>" + cdata(coordsys->data_space) +
+           "</DataSpace><TransformedSpace>" + cdata(coordsys->transformed_space) + "</TransformedSpace><MatrixData>";
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) {
+        if (r + c > 0) out += ' ';
+        io_detail::append_g17(out, coordsys->m(r, c));
+      }
+    out += "</MatrixData></CoordinateSystemTransformMatrix>\n";
   }
   out += "<Data>" + payload_b64 + "</Data>\n</DataArray>\n";
 }
 
+// AnatomicalStructurePrimary values: the GIFTI 1.0 standard's (CortexLeft, CortexRight,
+// CortexRightAndLeft, Cerebellum, Head, HippocampusLeft, HippocampusRight) and the further
+// names of Workbench's StructureEnum. Checked with wb_command 1.5.0 -file-information:
+// every name here but CortexRightAndLeft and Head (standard, shown as "Invalid" by Workbench,
+// which calls both hemispheres "Cortex") is recognised.
+constexpr const char* kStructures[] = {"CortexLeft",
+                                       "CortexRight",
+                                       "CortexRightAndLeft",
+                                       "Cortex",
+                                       "Cerebellum",
+                                       "CerebellumLeft",
+                                       "CerebellumRight",
+                                       "Head",
+                                       "HippocampusLeft",
+                                       "HippocampusRight",
+                                       "BrainStem",
+                                       "AccumbensLeft",
+                                       "AccumbensRight",
+                                       "AmygdalaLeft",
+                                       "AmygdalaRight",
+                                       "CaudateLeft",
+                                       "CaudateRight",
+                                       "PallidumLeft",
+                                       "PallidumRight",
+                                       "PutamenLeft",
+                                       "PutamenRight",
+                                       "ThalamusLeft",
+                                       "ThalamusRight",
+                                       "DiencephalonVentralLeft",
+                                       "DiencephalonVentralRight",
+                                       "CerebellarWhiteMatterLeft",
+                                       "CerebellarWhiteMatterRight",
+                                       "CerebralWhiteMatterLeft",
+                                       "CerebralWhiteMatterRight",
+                                       "AllGreyMatter",
+                                       "AllWhiteMatter",
+                                       "OtherGreyMatter",
+                                       "OtherWhiteMatter",
+                                       "Other"};
+
+constexpr const char* kSpaces[] = {"NIFTI_XFORM_UNKNOWN", "NIFTI_XFORM_SCANNER_ANAT", "NIFTI_XFORM_ALIGNED_ANAT",
+                                   "NIFTI_XFORM_TALAIRACH", "NIFTI_XFORM_MNI_152"};
+
+void check_space(const std::string& space, const std::string& path, const char* which) {
+  for (const char* k : kSpaces)
+    if (space == k) return;
+  std::string all;
+  for (const char* k : kSpaces) all += std::string(all.empty() ? "" : ", ") + k;
+  throw UsageError(path + ": GIFTI " + which + " '" + space + "' is not a NIfTI space; use one of " + all);
+}
+
+void write_text(const std::string& path, const std::string& out) {
+  write_file_atomically(path,
+                        [&](std::ostream& os) { os.write(out.data(), static_cast<std::streamsize>(out.size())); });
+}
+
 }  // namespace
 
-void write_gifti_surface(const SurfaceMesh& s, const std::string& path, GiftiPrecision precision) {
+const char* gifti_geometric_type_name(GiftiGeometricType t) {
+  switch (t) {
+    case GiftiGeometricType::Anatomical:
+      return "Anatomical";
+    case GiftiGeometricType::Reconstruction:
+      return "Reconstruction";
+    case GiftiGeometricType::Inflated:
+      return "Inflated";
+    case GiftiGeometricType::VeryInflated:
+      return "VeryInflated";
+    case GiftiGeometricType::Spherical:
+      return "Spherical";
+    case GiftiGeometricType::SemiSpherical:
+      return "SemiSpherical";
+    case GiftiGeometricType::Ellipsoid:
+      return "Ellipsoid";
+    case GiftiGeometricType::Flat:
+      return "Flat";
+    case GiftiGeometricType::Hull:
+      return "Hull";
+  }
+  return "Anatomical";
+}
+
+const char* gifti_intent_name(GiftiIntent i) {
+  switch (i) {
+    case GiftiIntent::Shape:
+      return "NIFTI_INTENT_SHAPE";
+    case GiftiIntent::None:
+      return "NIFTI_INTENT_NONE";
+    case GiftiIntent::Normal:
+      return "NIFTI_INTENT_NORMAL";
+  }
+  return "NIFTI_INTENT_NONE";
+}
+
+std::string gifti_structure_name(const std::string& name) {
+  const std::string low = io_detail::to_lower(name);
+  if (low == "left" || low == "lh" || low == "l") return "CortexLeft";
+  if (low == "right" || low == "rh" || low == "r") return "CortexRight";
+  if (low == "both") return "Cortex";
+  for (const char* k : kStructures)
+    if (low == io_detail::to_lower(k)) return k;
+  std::string all;
+  for (const char* k : kStructures) all += std::string(all.empty() ? "" : ", ") + k;
+  throw UsageError("unknown anatomical structure '" + name +
+                   "'; use left/lh, right/rh, both, or a GIFTI AnatomicalStructurePrimary name: " + all);
+}
+
+void write_gifti_surface(const SurfaceMesh& s, const std::string& path, const GiftiSurfaceOptions& options) {
+  check_space(options.data_space, path, "DataSpace");
+  check_space(options.transformed_space, path, "TransformedSpace");
+  if (!options.transform.allFinite())
+    throw UsageError(path + ": the GIFTI coordinate transform has a non-finite entry");
   const auto nv = static_cast<std::size_t>(s.num_vertices());
   const auto nf = static_cast<std::size_t>(s.num_faces());
   std::string pos;
-  if (precision == GiftiPrecision::Float32) {
+  if (options.precision == GiftiPrecision::Float32) {
     std::vector<float> v(nv * 3);
     for (std::size_t i = 0; i < nv; ++i)
       for (int k = 0; k < 3; ++k)
@@ -330,21 +516,47 @@ void write_gifti_surface(const SurfaceMesh& s, const std::string& path, GiftiPre
   std::vector<std::int32_t> tri(nf * 3);
   for (std::size_t f = 0; f < nf; ++f)
     for (int k = 0; k < 3; ++k) tri[3 * f + static_cast<std::size_t>(k)] = s.F(static_cast<Eigen::Index>(f), k);
-  std::string out = gifti_header(2);
+  // The structure goes into the file's metadata (where Workbench looks first) and the
+  // POINTSET's (where the standard puts it, with the secondary structure and geometric type).
+  MetaList file_meta, point_meta;
+  if (!options.structure.empty()) {
+    const std::string st = gifti_structure_name(options.structure);
+    file_meta.emplace_back("AnatomicalStructurePrimary", st);
+    point_meta.emplace_back("AnatomicalStructurePrimary", st);
+  }
+  if (!options.structure_secondary.empty())
+    point_meta.emplace_back("AnatomicalStructureSecondary", options.structure_secondary);
+  point_meta.emplace_back("GeometricType", gifti_geometric_type_name(options.geometric_type));
+  const CoordSys cs{options.data_space, options.transformed_space, options.transform};
+  std::string out = gifti_header(2, file_meta);
   append_array(out, "NIFTI_INTENT_POINTSET",
-               precision == GiftiPrecision::Float32 ? "NIFTI_TYPE_FLOAT32" : "NIFTI_TYPE_FLOAT64", nv, 3, pos, "",
-               true);
+               options.precision == GiftiPrecision::Float32 ? "NIFTI_TYPE_FLOAT32" : "NIFTI_TYPE_FLOAT64", nv, 3, pos,
+               point_meta, &cs);
   append_array(out, "NIFTI_INTENT_TRIANGLE", "NIFTI_TYPE_INT32", nf, 3,
-               io_detail::base64_encode(tri.data(), tri.size() * sizeof(std::int32_t)), "", false);
+               io_detail::base64_encode(tri.data(), tri.size() * sizeof(std::int32_t)), {}, nullptr);
   out += "</GIFTI>\n";
-  write_file_atomically(path,
-                        [&](std::ostream& os) { os.write(out.data(), static_cast<std::streamsize>(out.size())); });
+  write_text(path, out);
 }
 
-void write_gifti_textures(const std::vector<SurfaceTexture>& textures, const std::string& path) {
+void write_gifti_surface(const SurfaceMesh& s, const std::string& path, GiftiPrecision precision) {
+  GiftiSurfaceOptions o;
+  o.precision = precision;
+  write_gifti_surface(s, path, o);
+}
+
+void write_gifti_textures(const std::vector<SurfaceTexture>& textures, const std::string& path,
+                          const GiftiTextureOptions& options) {
   if (textures.empty()) throw UsageError(path + ": no textures to write");
-  std::string out = gifti_header(textures.size());
-  for (const auto& t : textures) {
+  if (!options.intents.empty() && options.intents.size() != textures.size()) {
+    throw UsageError(path + ": " + std::to_string(options.intents.size()) + " intents for " +
+                     std::to_string(textures.size()) + " textures; give one intent per texture (or none)");
+  }
+  MetaList file_meta;
+  if (!options.structure.empty())
+    file_meta.emplace_back("AnatomicalStructurePrimary", gifti_structure_name(options.structure));
+  std::string out = gifti_header(textures.size(), file_meta);
+  for (std::size_t i = 0; i < textures.size(); ++i) {
+    const SurfaceTexture& t = textures[i];
     if (t.values.size() != textures[0].values.size()) {
       throw UsageError(path + ": texture '" + t.name + "' has " + std::to_string(t.values.size()) + " values, '" +
                        textures[0].name + "' has " + std::to_string(textures[0].values.size()) +
@@ -352,12 +564,17 @@ void write_gifti_textures(const std::vector<SurfaceTexture>& textures, const std
     }
     // Float32, what Workbench and FreeSurfer write for shape data.
     std::vector<float> v(t.values.begin(), t.values.end());
-    append_array(out, "NIFTI_INTENT_SHAPE", "NIFTI_TYPE_FLOAT32", v.size(), 0,
-                 io_detail::base64_encode(v.data(), v.size() * sizeof(float)), t.name, false);
+    const GiftiIntent intent = options.intents.empty() ? GiftiIntent::Shape : options.intents[i];
+    append_array(out, gifti_intent_name(intent), "NIFTI_TYPE_FLOAT32", v.size(), 0,
+                 io_detail::base64_encode(v.data(), v.size() * sizeof(float)),
+                 t.name.empty() ? MetaList{} : MetaList{{"Name", t.name}}, nullptr);
   }
   out += "</GIFTI>\n";
-  write_file_atomically(path,
-                        [&](std::ostream& os) { os.write(out.data(), static_cast<std::streamsize>(out.size())); });
+  write_text(path, out);
+}
+
+void write_gifti_textures(const std::vector<SurfaceTexture>& textures, const std::string& path) {
+  write_gifti_textures(textures, path, GiftiTextureOptions{});
 }
 
 }  // namespace cf

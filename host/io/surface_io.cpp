@@ -1,5 +1,5 @@
 // Surface readers/writers: OFF, STL (ASCII + binary), PLY (ASCII + binary), dispatch
-// (GIFTI lives in gifti.cpp).
+// (GIFTI lives in gifti.cpp, FreeSurfer in freesurfer.cpp).
 #include "host/io/surface_io.hpp"
 
 #include <Eigen/Geometry>
@@ -13,6 +13,7 @@
 
 #include "host/core/atomic_file.hpp"
 #include "host/core/input_file.hpp"
+#include "host/io/freesurfer.hpp"
 #include "host/io/io_detail.hpp"
 #include "host/io/mesh_io.hpp"
 #include "host/io/surface_formats.hpp"
@@ -27,16 +28,27 @@ using io_detail::parse_count;
 using io_detail::parse_int;
 
 SurfaceFormat detect_surface_format(const std::string& path) {
-  if (ends_with_ci(path, ".off")) return SurfaceFormat::Off;
   if (ends_with_ci(path, ".stl")) return SurfaceFormat::Stl;
+  // By content first: a FreeSurfer surface has any name (lh.pial, lh.white.orig, ...).
+  const FreeSurferFileKind fs = freesurfer_file_kind(path);
+  if (fs == FreeSurferFileKind::TriangleSurface || fs == FreeSurferFileKind::QuadSurface) {
+    return SurfaceFormat::FreeSurfer;  // the reader says why a quadrangle surface is refused
+  }
+  if (ends_with_ci(path, ".off")) return SurfaceFormat::Off;
   if (ends_with_ci(path, ".ply")) return SurfaceFormat::Ply;
   if (ends_with_ci(path, ".gii")) return SurfaceFormat::Gifti;
   if (ends_with_ci(path, ".mesh") || ends_with_ci(path, ".msh") || ends_with_ci(path, ".vtu")) {
     return SurfaceFormat::VolumeMesh;
   }
+  if (fs == FreeSurferFileKind::Morph) {
+    throw_data_error("unsupported", path, 0,
+                     "a FreeSurfer morph (curv) file of per-vertex values, not a surface; give the surface (lh.pial, "
+                     "lh.white, ...) instead");
+  }
   throw_data_error("unsupported", path, 0,
-                   "unknown surface extension; use .off, .stl, .ply, .gii (.surf.gii), or a tet mesh "
-                   "(.mesh/.msh/.vtu) whose boundary is taken");
+                   "unknown surface format: the extension is not .off, .stl, .ply, .gii (.surf.gii) or a tet mesh "
+                   "(.mesh/.msh/.vtu) whose boundary is taken, and the file does not start with the FreeSurfer "
+                   "surface magic number 0xFFFFFE");
 }
 
 void io_detail::check_surface_read(const SurfaceMesh& s, const std::string& path, std::string_view faces_word) {
@@ -656,9 +668,15 @@ SurfaceMesh read_ply(const std::string& path, std::vector<SurfaceTexture>* verte
   return read_ply_impl(path, vertex_properties);
 }
 
-SurfaceMesh read_surface(const std::string& path, SurfaceFormat fmt) {
+SurfaceMesh read_surface(const std::string& path, SurfaceFormat fmt) { return read_surface(path, nullptr, fmt); }
+
+SurfaceMesh read_surface(const std::string& path, SurfaceMetadata* meta, SurfaceFormat fmt) {
   check_input_file(path, "surface file");  // before the extension: "/dev/zero is a character device"
   if (fmt == SurfaceFormat::Auto) fmt = detect_surface_format(path);
+  if (meta) {
+    *meta = SurfaceMetadata{};
+    meta->format = fmt;
+  }
   switch (fmt) {
     case SurfaceFormat::Off:
       return read_off(path);
@@ -667,7 +685,9 @@ SurfaceMesh read_surface(const std::string& path, SurfaceFormat fmt) {
     case SurfaceFormat::Ply:
       return read_ply_impl(path, nullptr);
     case SurfaceFormat::Gifti:
-      return read_gifti_surface(path);
+      return read_gifti_surface(path, meta);
+    case SurfaceFormat::FreeSurfer:
+      return read_freesurfer_surface(path, meta);
     case SurfaceFormat::VolumeMesh: {
       SurfaceMesh s = extract_surface(load_tet_mesh(path)).surface;
       s.source = path;

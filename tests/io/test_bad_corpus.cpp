@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "host/core/error.hpp"
+#include "host/io/freesurfer.hpp"
 #include "host/io/mesh_io.hpp"
 #include "host/io/surface_io.hpp"
 #include "io_test_paths.hpp"
@@ -55,7 +56,7 @@ TEST(BadCorpus, EveryFileIsListedAndTheCorpusIsLarge) {
   for (const auto& n : listed) EXPECT_TRUE(present.count(n)) << n << " is listed but absent";
   EXPECT_GE(entries.size(), 40u);
   // Every format is covered.
-  for (const char* ext : {".mesh", ".msh", ".vtu", ".off", ".stl", ".ply", ".gii"}) {
+  for (const char* ext : {".mesh", ".msh", ".vtu", ".off", ".stl", ".ply", ".gii", ".pial", ".curv"}) {
     EXPECT_TRUE(std::any_of(listed.begin(), listed.end(), [&](const std::string& n) { return n.ends_with(ext); }))
         << ext;
   }
@@ -70,6 +71,8 @@ TEST(BadCorpus, EveryFileIsRefusedWithItsKindFileLineAndFragment) {
         (void)load_tet_mesh(path);
       } else if (e.api == "surface") {
         (void)read_surface(path);
+      } else if (e.api == "morph") {
+        (void)read_freesurfer_morph(path);
       } else {
         ADD_FAILURE() << "unknown api '" << e.api << "'";
         continue;
