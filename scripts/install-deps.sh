@@ -13,6 +13,9 @@ PKGS=(
   libqhull-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-numpy python3-h5py python3-matplotlib python3-nibabel
+  # test tier: Connectome Workbench (wb_command -file-information checks the GIFTI files;
+  # GiftiMeta.WorkbenchRecognisesTheStructureAndNothingIsInvalid skips without it)
+  connectome-workbench
   # sanitizer and fuzz stages of scripts/test.sh: clang with its sanitizer/libFuzzer runtimes,
   # and LLVM's OpenMP runtime with the Archer tool (libarcher.so) for ThreadSanitizer
   clang libclang-rt-14-dev libomp-14-dev

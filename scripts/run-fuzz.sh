@@ -17,7 +17,8 @@ shift || true
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="$root/build/fuzz"
 par="${CORTEXFOLD_FUZZ_JOBS:-2}"
-all=(fuzz_netgen fuzz_medit fuzz_gmsh fuzz_vtu fuzz_off fuzz_stl fuzz_ply fuzz_gifti fuzz_toml)
+all=(fuzz_netgen fuzz_medit fuzz_gmsh fuzz_vtu fuzz_off fuzz_stl fuzz_ply fuzz_gifti fuzz_freesurfer
+  fuzz_freesurfer_morph fuzz_toml)
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then targets=("${all[@]}"); fi
 cd "$root"
@@ -34,6 +35,8 @@ seed_globs() {  # file patterns of the target's format
     fuzz_stl) echo "tests/data/good/*.stl tests/data/bad/*.stl" ;;
     fuzz_ply) echo "tests/data/good/*.ply tests/data/bad/*.ply" ;;
     fuzz_gifti) echo "tests/data/good/*.gii tests/data/bad/*.gii" ;;
+    fuzz_freesurfer) echo "tests/data/bad/freesurfer_*.pial tests/data/bad/freesurfer_*.white" ;;
+    fuzz_freesurfer_morph) echo "tests/data/bad/freesurfer_morph*" ;;
     fuzz_toml) echo "studies/*.toml tests/data/studies/*.toml tests/data/bad/config/*.toml" ;;
   esac
 }

@@ -2,6 +2,8 @@
 # (the `fuzz` preset; scripts/run-fuzz.sh builds and runs them, scripts/test.sh stage `fuzz`).
 #   fuzz_netgen fuzz_medit fuzz_gmsh fuzz_vtu   read_tet_mesh + validate_tet_mesh + extract_surface
 #   fuzz_off fuzz_stl fuzz_ply fuzz_gifti       read_surface
+#   fuzz_freesurfer                             read_surface + read_freesurfer_surface
+#   fuzz_freesurfer_morph                       read_freesurfer_morph
 #   fuzz_toml                                   apply_toml_text (simulate --config) and
 #                                               parse_study_config (study CONFIG)
 # The libraries the readers live in are instrumented for coverage (-fsanitize=fuzzer-no-link)
@@ -29,7 +31,7 @@ function(cf_add_fuzzer name src)
   set(CF_FUZZ_TARGETS ${CF_FUZZ_TARGETS} ${name} PARENT_SCOPE)
 endfunction()
 
-foreach(fmt NETGEN MEDIT GMSH VTU OFF STL PLY GIFTI)
+foreach(fmt NETGEN MEDIT GMSH VTU OFF STL PLY GIFTI FREESURFER FREESURFER_MORPH)
   string(TOLOWER ${fmt} lower)
   cf_add_fuzzer(fuzz_${lower} fuzz_reader.cpp cortexfold_io)
   target_compile_definitions(fuzz_${lower} PRIVATE CF_FUZZ_FORMAT=CF_FUZZ_${fmt})

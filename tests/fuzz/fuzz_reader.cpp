@@ -12,6 +12,7 @@
 #include <string>
 
 #include "host/core/error.hpp"
+#include "host/io/freesurfer.hpp"
 #include "host/io/mesh_io.hpp"
 #include "host/io/surface_io.hpp"
 #include "host/mesh/surface_mesh.hpp"
@@ -24,6 +25,8 @@
 #define CF_FUZZ_STL 6
 #define CF_FUZZ_PLY 7
 #define CF_FUZZ_GIFTI 8
+#define CF_FUZZ_FREESURFER 9
+#define CF_FUZZ_FREESURFER_MORPH 10
 
 namespace {
 
@@ -42,6 +45,10 @@ const char* extension() {
       return ".stl";
     case CF_FUZZ_PLY:
       return ".ply";
+    case CF_FUZZ_FREESURFER:
+      return ".pial";  // FreeSurfer names have no format extension
+    case CF_FUZZ_FREESURFER_MORPH:
+      return ".curv";
     default:
       return ".gii";
   }
@@ -62,6 +69,19 @@ void read_one(const std::string& path) {
       (void)cf::extract_surface(m);
       break;
     }
+    case CF_FUZZ_FREESURFER: {
+      // The dispatch by magic number, then the parser itself on any bytes.
+      cf::SurfaceMetadata meta;
+      try {
+        (void)cf::read_surface(path, &meta);
+      } catch (const cf::Error&) {
+      }
+      (void)cf::read_freesurfer_surface(path, &meta);
+      break;
+    }
+    case CF_FUZZ_FREESURFER_MORPH:
+      (void)cf::read_freesurfer_morph(path);
+      break;
     default:
       (void)cf::read_surface(path);
   }
