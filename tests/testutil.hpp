@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "cortexfold/version.hpp"
 
@@ -20,11 +21,16 @@ inline std::filesystem::path shared_data_dir() {
   return p;
 }
 
-/// Path of one shared data file, or empty when ../shared is absent.
+/// Path of one shared data file, or empty when it is in none of: the shared data folder
+/// above, $CORTEXFOLD_DATA, <source>/data (where scripts/fetch-data.sh puts the same files).
 inline std::string shared_file(const std::string& name) {
-  auto dir = shared_data_dir();
-  if (dir.empty() || !std::filesystem::exists(dir / name)) return {};
-  return (dir / name).string();
+  std::vector<std::filesystem::path> dirs{shared_data_dir()};
+  if (const char* d = std::getenv("CORTEXFOLD_DATA")) dirs.emplace_back(d);
+  const char* src = std::getenv("CORTEXFOLD_SOURCE_DIR");
+  dirs.push_back(std::filesystem::path(src ? src : cf::kSourceDir) / "data");
+  for (const auto& dir : dirs)
+    if (!dir.empty() && std::filesystem::is_regular_file(dir / name)) return (dir / name).string();
+  return {};
 }
 
 /// The repository's tests/data folder.
@@ -46,9 +52,10 @@ inline std::filesystem::path scratch_dir(const std::string& name) {
 }  // namespace cf::test
 
 /// Skips the current test with a clear message when a shared data file is absent.
-#define CF_REQUIRE_SHARED(var, name)                                                           \
-  const std::string var = ::cf::test::shared_file(name);                                       \
-  if (var.empty()) {                                                                           \
-    GTEST_SKIP() << "../shared/data/" << (name)                                                \
-                 << " is absent (set CORTEXFOLD_SHARED_DIR to the shared folder to run this)"; \
+#define CF_REQUIRE_SHARED(var, name)                                                      \
+  const std::string var = ::cf::test::shared_file(name);                                  \
+  if (var.empty()) {                                                                      \
+    GTEST_SKIP() << "../shared/data/" << (name)                                           \
+                 << " is absent (set CORTEXFOLD_SHARED_DIR to the shared folder, or run " \
+                    "scripts/fetch-data.sh, to run this)";                                \
   }

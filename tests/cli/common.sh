@@ -6,6 +6,8 @@ pass_count=0
 SCRATCH="${CORTEXFOLD_BINARY_DIR:-/tmp}/test-scratch/cli-$(basename "$0" .sh)"
 rm -rf "$SCRATCH"; mkdir -p "$SCRATCH"
 SHARED_DATA="${CORTEXFOLD_SHARED_DIR:-/nonexistent}/data"
+# Else the folder scripts/fetch-data.sh fills with the same files.
+[ -d "$SHARED_DATA" ] || SHARED_DATA="${CORTEXFOLD_DATA:-${CORTEXFOLD_SOURCE_DIR:-/nonexistent}/data}"
 
 # expect_exit CODE DESCRIPTION -- command...   (stdout+stderr captured in $OUT)
 expect_exit() {
