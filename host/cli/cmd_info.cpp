@@ -112,6 +112,20 @@ void print_surface_metadata(const std::string& path, const SurfaceMetadata& m, i
   }
 }
 
+// A new-format morph file (magic), or an old-format one (no magic) whose name has none of the
+// surface extensions.
+bool is_freesurfer_morph(const std::string& path) {
+  const FreeSurferFileKind k = freesurfer_file_kind(path);
+  if (k == FreeSurferFileKind::Morph) return true;
+  if (k != FreeSurferFileKind::OldMorph) return false;
+  try {
+    (void)detect_surface_format(path);
+    return false;
+  } catch (const DataError&) {
+    return true;
+  }
+}
+
 void info_morph(const std::string& path) {
   const FreeSurferMorph m = read_freesurfer_morph(path);
   fmt::print("file: {}\n", path);
@@ -162,7 +176,7 @@ void register_info(CLI::App& app) {
     if (!std::filesystem::exists(opt->path)) throw IoError(opt->path + ": no such file");
     if (is_volume_mesh(opt->path))
       info_volume(opt->path);
-    else if (freesurfer_file_kind(opt->path) == FreeSurferFileKind::Morph)
+    else if (is_freesurfer_morph(opt->path))
       info_morph(opt->path);
     else
       info_surface(opt->path);

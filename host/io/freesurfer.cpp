@@ -70,7 +70,7 @@ std::string file_prefix(const std::string& path, std::size_t n) {
   return s;
 }
 
-std::string trim(std::string_view s) {
+std::string fs_trim(std::string_view s) {
   const std::size_t a = s.find_first_not_of(" \t\r\n"), b = s.find_last_not_of(" \t\r\n");
   return a == std::string_view::npos ? std::string() : std::string(s.substr(a, b - a + 1));
 }
@@ -92,7 +92,7 @@ FreeSurferVolumeGeometry parse_volume_geometry(std::string_view data, std::size_
     const std::string_view line = data.substr(pos, nl - pos);
     pos = nl + 1;
     const std::size_t eq = line.find('=');
-    if (eq == std::string_view::npos || trim(line.substr(0, eq)) != key) {
+    if (eq == std::string_view::npos || fs_trim(line.substr(0, eq)) != key) {
       throw_data_error("bad-format", path, 0,
                        std::string("volume geometry after the faces: expected the line '") + key + " = ...', found " +
                            io_detail::printable(line));
@@ -100,11 +100,11 @@ FreeSurferVolumeGeometry parse_volume_geometry(std::string_view data, std::size_
     const std::string_view value = line.substr(eq + 1);
     const std::string k = key;
     if (k == "valid") {
-      g.valid = trim(value);
+      g.valid = fs_trim(value);
       continue;
     }
     if (k == "filename") {
-      g.filename = trim(value);
+      g.filename = fs_trim(value);
       continue;
     }
     io_detail::TokenReader tr(value, path, 0, 0);
@@ -181,15 +181,15 @@ void read_tail(std::string_view data, std::size_t pos, const std::string& path, 
 }  // namespace
 
 FreeSurferFileKind freesurfer_file_kind(const std::string& path) {
-  const std::string head = file_prefix(path, 15);
+  const std::string head = file_prefix(path, 3);
   if (starts_with(head, kTriangleMagic)) return FreeSurferFileKind::TriangleSurface;
   if (starts_with(head, kNewQuadMagic)) return FreeSurferFileKind::QuadSurface;
-  if (!starts_with(head, kMorphMagic)) return FreeSurferFileKind::None;
+  if (starts_with(head, kMorphMagic)) return FreeSurferFileKind::Morph;
   std::error_code ec;
   const auto size = std::filesystem::file_size(path, ec);
-  const bool morph = head.size() == 15 && !ec && be_i32(head.data() + 3) >= 0 && be_i32(head.data() + 11) == 1 &&
-                     size == 15 + 4ull * static_cast<std::uint64_t>(be_i32(head.data() + 3));
-  return morph ? FreeSurferFileKind::Morph : FreeSurferFileKind::QuadSurface;
+  if (!ec && head.size() == 3 && size >= 6 && size == 6 + 2ull * be_u24(head.data()))
+    return FreeSurferFileKind::OldMorph;
+  return FreeSurferFileKind::None;
 }
 
 void freesurfer_name_metadata(const std::string& path, SurfaceMetadata& meta) {
@@ -215,13 +215,15 @@ void freesurfer_name_metadata(const std::string& path, SurfaceMetadata& meta) {
 SurfaceMesh read_freesurfer_surface(const std::string& path, SurfaceMetadata* meta) {
   const std::string data = io_detail::read_whole_file(path);
   if (data.empty()) throw_data_error("empty", path, 0, "the file is empty; expected a FreeSurfer surface");
-  if (starts_with(data, kMorphMagic) || starts_with(data, kNewQuadMagic)) {
+  if (starts_with(data, kMorphMagic)) {
     throw_data_error("unsupported", path, 0,
-                     freesurfer_file_kind(path) == FreeSurferFileKind::Morph
-                         ? std::string("a FreeSurfer morph (curv) file of per-vertex values, not a surface; give the "
-                                       "surface (lh.pial, lh.white, ...) and this file as its texture")
-                         : std::string("a FreeSurfer quadrangle surface; convert it to triangles first "
-                                       "(mris_convert in.quad out.surf, or nibabel read_geometry + write_geometry)"));
+                     "a FreeSurfer morph (curv) file of per-vertex values (magic 0xFFFFFF), not a triangle surface; "
+                     "give the surface (lh.pial, lh.white, ...) and this file as its texture");
+  }
+  if (starts_with(data, kNewQuadMagic)) {
+    throw_data_error("unsupported", path, 0,
+                     "a FreeSurfer quadrangle surface (magic 0xFFFFFD); convert it to triangles first (mris_convert "
+                     "in.quad out.surf, or nibabel read_geometry + write_geometry)");
   }
   if (!starts_with(data, kTriangleMagic)) {
     throw_data_error("bad-format", path, 0,

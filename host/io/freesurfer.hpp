@@ -21,11 +21,11 @@
 //   float32   #V values
 // Morph file, old format (no magic, recognised by its size 6 + 2 #V exactly):
 //   3 bytes #V, 3 bytes #F, #V int16 = value x 100.
-// FreeSurfer quadrangle surfaces (magic 0xFFFFFF / 0xFFFFFD) are refused ("unsupported":
-// convert them with mris_convert). The readers' errors are DataError naming the file (binary
-// formats: no line) with the kinds of the other readers: "truncated" (counts that need more
-// bytes than the file has), "trailing-garbage", "bad-format", "index-range",
-// "nan-coordinate", "nan-value", "count-mismatch" (morph file vs surface).
+// FreeSurfer quadrangle surfaces (magic 0xFFFFFD, and the oldest ones with 0xFFFFFF, the
+// morph magic) are refused ("unsupported": convert them with mris_convert). The readers' errors are DataError naming
+// the file (binary formats: no line) with the kinds of the other readers: "truncated" (counts that need more bytes than
+// the file has), "trailing-garbage", "bad-format", "index-range", "nan-coordinate", "nan-value", "count-mismatch"
+// (morph file vs surface).
 #include <string>
 #include <vector>
 
@@ -33,12 +33,13 @@
 
 namespace cf {
 
-/// What a file is by its first bytes: a triangle surface (magic 0xFF 0xFF 0xFE); a
-/// new-format morph file (magic 0xFF 0xFF 0xFF, one value per vertex and a size of exactly
-/// 15 + 4 #V bytes); a quadrangle surface (0xFF 0xFF 0xFD, or 0xFF 0xFF 0xFF that is not a
-/// morph file); else None. None also for a path that is not a regular file (never opened)
-/// or cannot be read. Old-format morph files have no magic and are None.
-enum class FreeSurferFileKind { None, TriangleSurface, QuadSurface, Morph };
+/// What a file is by its first three bytes: a triangle surface (0xFF 0xFF 0xFE), a
+/// new-format morph file (0xFF 0xFF 0xFF, which FreeSurfer's oldest quadrangle surfaces also
+/// used; read as a morph file), a quadrangle surface (0xFF 0xFF 0xFD), else None. None also
+/// for a path that is not a regular file (never opened) or cannot be read. OldMorph: no magic,
+/// but the size is exactly that of an old-format morph file (6 + 2 #V for the #V of its
+/// first 3 bytes); callers check it after the known extensions (a text file can fit).
+enum class FreeSurferFileKind { None, TriangleSurface, QuadSurface, Morph, OldMorph };
 FreeSurferFileKind freesurfer_file_kind(const std::string& path);
 
 /// Reads a FreeSurfer triangle surface. `meta` (may be null) gets the creation line, the

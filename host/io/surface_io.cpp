@@ -40,10 +40,10 @@ SurfaceFormat detect_surface_format(const std::string& path) {
   if (ends_with_ci(path, ".mesh") || ends_with_ci(path, ".msh") || ends_with_ci(path, ".vtu")) {
     return SurfaceFormat::VolumeMesh;
   }
-  if (fs == FreeSurferFileKind::Morph) {
+  if (fs == FreeSurferFileKind::Morph || fs == FreeSurferFileKind::OldMorph) {
     throw_data_error("unsupported", path, 0,
-                     "a FreeSurfer morph (curv) file of per-vertex values, not a surface; give the surface (lh.pial, "
-                     "lh.white, ...) instead");
+                     "a FreeSurfer morph (curv) file of per-vertex values (magic 0xFFFFFF), not a surface; give the "
+                     "surface (lh.pial, lh.white, ...) instead");
   }
   throw_data_error("unsupported", path, 0,
                    "unknown surface format: the extension is not .off, .stl, .ply, .gii (.surf.gii) or a tet mesh "

@@ -24,9 +24,9 @@ while IFS=$'\x1f' read -r file api kind fragment line; do
   if [ "$api" = surface ]; then
     check "$file" "$fragment" "compare A=$file" -- "$CF" compare "$f" "$GOOD"
     check "$file" "$fragment" "mesh from-surface $file" -- "$CF" mesh from-surface "$f" -o out.mesh
-  else
+  elif [ "$api" = tet ]; then
     check "$file" "$fragment" "simulate $file" -- "$CF" simulate "$f" --steps 1 --out out.h5
-  fi
+  fi  # morph: FreeSurfer morph files, read by `info` only (cli.bad_inputs)
 done < <(tr '\t' '\037' < "$BAD/MANIFEST.tsv")
 echo "$n corpus files run through compare, mesh from-surface and simulate"
 [ "$n" -ge 20 ] || { echo "FAIL: corpus has only $n files"; fail=1; }

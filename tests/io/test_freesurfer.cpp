@@ -294,7 +294,7 @@ TEST(FreeSurfer, OldFormatMorphFileIsReadAsHundredths) {
   const std::string bytes("\x00\x00\x03\x00\x00\x01\x00\x7b\xff\xd3\x00\x00", 12);
   const std::string p = (dir / "lh.curv").string();
   std::ofstream(p, std::ios::binary) << bytes;
-  EXPECT_EQ(freesurfer_file_kind(p), FreeSurferFileKind::None);
+  EXPECT_EQ(freesurfer_file_kind(p), FreeSurferFileKind::OldMorph);
   const FreeSurferMorph m = read_freesurfer_morph(p);
   EXPECT_TRUE(m.old_format);
   EXPECT_EQ(m.faces, 1);
@@ -323,10 +323,24 @@ TEST(FreeSurfer, DetectedByMagicNumberWhateverTheName) {
     EXPECT_EQ(e.kind(), "unsupported");
     EXPECT_NE(std::string(e.what()).find("FreeSurfer surface magic number 0xFFFFFE"), std::string::npos) << e.what();
   }
-  // A new-format morph file of the wrong size starts like an old quadrangle surface.
+  // Quadrangle surfaces (0xFFFFFD) are recognised and refused; a morph file is not a surface.
   const std::string q = (dir / "lh.quad").string();
-  std::ofstream(q, std::ios::binary) << std::string("\xff\xff\xff\x00\x00\x00\x02\x00\x00\x00\x00\x00\x00\x00\x01", 15);
+  std::ofstream(q, std::ios::binary) << std::string("\xff\xff\xfd\x00\x00\x04\x00\x00\x01", 9);
   EXPECT_EQ(freesurfer_file_kind(q), FreeSurferFileKind::QuadSurface);
+  EXPECT_EQ(detect_surface_format(q), SurfaceFormat::FreeSurfer);
+  const std::string m = (dir / "lh.curv").string();
+  write_freesurfer_morph({0.5, 1.5}, m);
+  EXPECT_EQ(freesurfer_file_kind(m), FreeSurferFileKind::Morph);
+  for (const std::string& p : {q, m}) {
+    try {
+      (void)read_surface(p);
+      FAIL() << p << " was read as a surface";
+    } catch (const DataError& e) {
+      EXPECT_EQ(e.kind(), "unsupported");
+      EXPECT_NE(std::string(e.what()).find(p == q ? "quadrangle surface" : "morph (curv) file"), std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 TEST(FreeSurfer, NameSaysStructureAndGeometricType) {
