@@ -15,7 +15,8 @@
 #                                        one a line, and exits (no build; tests/cli/fuzz_seeds.sh)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-all=(fuzz_netgen fuzz_medit fuzz_gmsh fuzz_vtu fuzz_off fuzz_stl fuzz_ply fuzz_gifti fuzz_toml)
+all=(fuzz_netgen fuzz_medit fuzz_gmsh fuzz_vtu fuzz_off fuzz_stl fuzz_ply fuzz_gifti fuzz_freesurfer
+  fuzz_freesurfer_morph fuzz_toml)
 
 seed_globs() {  # file patterns of the target's format
   case "$1" in
@@ -27,6 +28,8 @@ seed_globs() {  # file patterns of the target's format
     fuzz_stl) echo "tests/data/good/*.stl tests/data/bad/*.stl" ;;
     fuzz_ply) echo "tests/data/good/*.ply tests/data/bad/*.ply" ;;
     fuzz_gifti) echo "tests/data/good/*.gii tests/data/bad/*.gii" ;;
+    fuzz_freesurfer) echo "tests/data/bad/freesurfer_*.pial tests/data/bad/freesurfer_*.white" ;;
+    fuzz_freesurfer_morph) echo "tests/data/bad/freesurfer_morph*" ;;
     fuzz_toml) echo "studies/*.toml tests/data/studies/*.toml tests/data/bad/config/*.toml" ;;
   esac
 }
