@@ -38,7 +38,7 @@ lap() {  # name, start time
 if has format; then
   t=$(date +%s)
   stage "format"
-  bash scripts/install-deps.sh
+  bash scripts/install-deps.sh --tier test
   bash scripts/check-format.sh
   lap "format" "$t"
 fi
@@ -46,14 +46,14 @@ fi
 if has release; then
   t=$(date +%s)
   stage "dependencies and release build"
-  bash scripts/setup.sh
+  bash scripts/setup.sh --tier test
   lap "release build (with dependencies)" "$t"
   t=$(date +%s)
   stage "release tests"
   ctest --preset release
   lap "release tests" "$t"
 else
-  bash scripts/install-deps.sh
+  bash scripts/install-deps.sh --tier test
 fi
 
 if has tidy; then

@@ -29,7 +29,7 @@ namespace cf::analysis {
 
 // TextureKind: host/analysis/textures.hpp; MassKind: host/analysis/operators.hpp.
 struct CompareOptions {
-  TextureKind texture = kCompareDefaultTexture;
+  TextureKind texture = kDefaultTexture;
   /// Total heat-smoothing time T in length^2 of the inputs; < 0: default_smoothing_time(area
   /// of surface A), used for both surfaces; 0: no smoothing.
   real_t smooth_time = -1;

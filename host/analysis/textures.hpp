@@ -48,11 +48,11 @@ inline constexpr std::array<TextureInfo, 3> kTextures{{
     {TextureKind::A2, "A2", "1/length", "cotangent mean curvature with Meyer's mixed area"},
     {TextureKind::A1Curvature, "A1curv", "1/length", "2 sin(A1) / mean edge length"},
 }};
-// Defaults per reader (they differ; each is documented with its option): `compare` A2,
-// `analyze` A1, a study's [analysis] textures A1 and A2.
-inline constexpr TextureKind kCompareDefaultTexture = TextureKind::A2;
-inline constexpr TextureKind kAnalyzeDefaultTexture = TextureKind::A1;
-inline constexpr std::array<TextureKind, 2> kStudyDefaultTextures{TextureKind::A1, TextureKind::A2};
+// The one default of every reader of a single texture (`compare --texture`, `analyze --texture`,
+// CompareOptions::texture): A1, the seed paper's. A study's [analysis] textures default to A1
+// and A2, the default first.
+inline constexpr TextureKind kDefaultTexture = TextureKind::A1;
+inline constexpr std::array<TextureKind, 2> kStudyDefaultTextures{kDefaultTexture, TextureKind::A2};
 
 inline std::string to_string(TextureKind t) {
   for (const TextureInfo& i : kTextures)

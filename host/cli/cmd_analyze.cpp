@@ -25,13 +25,14 @@
 namespace cf::cli {
 namespace {
 
+// Defaults: CompareOptions{} (host/analysis/compare.hpp), as `compare` and a study's [analysis].
 struct AnalyzeArgs {
-  std::string file, texture = cf::analysis::to_string(cf::analysis::kAnalyzeDefaultTexture),
-                    mass = cf::analysis::to_string(cf::analysis::kDefaultMass);
+  std::string file, texture = cf::analysis::to_string(cf::analysis::CompareOptions{}.texture),
+                    mass = cf::analysis::to_string(cf::analysis::CompareOptions{}.mass);
   std::vector<long long> steps;
   double smooth_time = -1;
   bool smooth_time_given = false;
-  int eigenpairs = 10;
+  int eigenpairs = cf::analysis::CompareOptions{}.eigen.num_pairs;
   bool no_map_back = false;
 };
 
@@ -145,7 +146,7 @@ void register_analyze(CLI::App& app) {
   sub->add_option("--texture", a->texture, "texture to smooth: " + cf::analysis::texture_help())->capture_default_str();
   auto* smooth_opt =
       sub->add_option("--smooth-time", a->smooth_time, "heat smoothing time T, length^2 (default 5e-4 area/4pi)");
-  sub->add_option("--eigenpairs", a->eigenpairs, "Laplace-Beltrami eigenpairs (default 10)");
+  sub->add_option("--eigenpairs", a->eigenpairs, "Laplace-Beltrami eigenpairs (>= 8)")->capture_default_str();
   sub->add_option("--mass", a->mass, "mass matrix of smoothing and eigenproblem: " + cf::analysis::mass_names())
       ->capture_default_str();
   sub->add_flag("--no-map-back", a->no_map_back,

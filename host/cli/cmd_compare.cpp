@@ -29,14 +29,15 @@ namespace {
 
 using namespace cf::analysis;
 
+// Defaults: CompareOptions{} (host/analysis/compare.hpp), as `analyze` and a study's [analysis].
 struct CompareCli {
   std::string a, b;
-  std::string texture = to_string(kCompareDefaultTexture);
-  double smooth_time = -1;
-  int smooth_steps = 10;
-  int eigenpairs = 10;
-  std::string mass = to_string(kDefaultMass);
-  double max_flipped = 0;
+  std::string texture = to_string(CompareOptions{}.texture);
+  double smooth_time = CompareOptions{}.smooth_time;
+  int smooth_steps = CompareOptions{}.smooth_steps;
+  int eigenpairs = CompareOptions{}.eigen.num_pairs;
+  std::string mass = to_string(CompareOptions{}.mass);
+  double max_flipped = CompareOptions{}.gate.max_flipped_area_fraction;
   std::string out, vtu, gifti;
 };
 
@@ -178,7 +179,7 @@ void register_compare(CLI::App& app) {
                   "map gate: largest accepted area fraction of flipped triangles (0: bijective maps only)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
-  sub->add_option("--out", opts->out, "HDF5 file with textures, eigenpairs, maps and correlations");
+  sub->add_option("-o,--out", opts->out, "HDF5 file with textures, eigenpairs, maps and correlations");
   sub->add_option("--vtu", opts->vtu, "write PREFIX_A.vtu and PREFIX_B.vtu (textures, eigenfunctions, sphere map)");
   sub->add_option("--gifti", opts->gifti, "write PREFIX_A.func.gii and PREFIX_B.func.gii (the same fields)");
   sub->callback([opts] {

@@ -19,6 +19,7 @@
 #include "host/cli/commands.hpp"
 #include "host/core/atomic_file.hpp"
 #include "host/core/error.hpp"
+#include "host/core/log.hpp"
 #include "host/gen/generate.hpp"
 #include "host/io/mesh_io.hpp"
 #include "host/io/surface_io.hpp"
@@ -263,12 +264,11 @@ void run_from_surface(const SurfaceOptions& o) {
 }
 
 void add_common(CLI::App* sub, CommonOptions& c) {
-  sub->add_option("-o,--output", c.out, "output tet mesh (.mesh Netgen neutral, .vtu)")->required();
+  sub->add_option("-o,--out,--output", c.out, "output tet mesh (.mesh Netgen neutral, .vtu)")->required();
   sub->add_option("--format", c.format, "auto (from the extension), netgen, medit or vtu")->capture_default_str();
   sub->add_option("--algorithm", c.algorithm, "gmsh 3-D algorithm: hxt (parallel) or delaunay")->capture_default_str();
   sub->add_option("--threads", c.threads, "gmsh threads (0 = OMP_NUM_THREADS / all cores)")->capture_default_str();
   sub->add_option("--optimize", c.optimize, "gmsh Mesh.Optimize passes (0 = none)")->capture_default_str();
-  sub->add_flag("--verbose", c.verbose, "show gmsh's log");
 }
 
 }  // namespace
@@ -289,7 +289,10 @@ void register_mesh(CLI::App& app) {
   ell->add_option("--grade-width", eo->grade_width,
                   "--graded: depth over which the size grows linearly to --core-size (default 2.5 x (core - size))");
   add_common(ell, eo->common);
-  ell->callback([eo, ell] { run_ellipsoid(*eo, *ell); });
+  ell->callback([eo, ell] {
+    eo->common.verbose = log::show_debug();  // -v/--verbose: gmsh's log too
+    run_ellipsoid(*eo, *ell);
+  });
 
   auto so = std::make_shared<SurfaceOptions>();
   auto* fs = mesh->add_subcommand("from-surface", "Tetrahedralise the volume inside a closed triangle surface");
@@ -302,7 +305,10 @@ void register_mesh(CLI::App& app) {
                  "with --size > 0: angle (degrees) above which an edge splits the surface into patches")
       ->capture_default_str();
   add_common(fs, so->common);
-  fs->callback([so] { run_from_surface(*so); });
+  fs->callback([so] {
+    so->common.verbose = log::show_debug();  // -v/--verbose: gmsh's log too
+    run_from_surface(*so);
+  });
 }
 
 }  // namespace cf::cli

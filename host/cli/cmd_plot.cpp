@@ -10,6 +10,7 @@
 
 #include "host/cli/commands.hpp"
 #include "host/core/error.hpp"
+#include "host/core/log.hpp"
 #include "host/output/h5file.hpp"
 #include "host/output/study_summary.hpp"
 #include "host/study/figures.hpp"
@@ -51,9 +52,11 @@ void register_plot(CLI::App& app) {
   auto a = std::make_shared<PlotArgs>();
   auto* sub = app.add_subcommand("plot", "regenerate a study's figures from its summary.h5 (scripts/plot_study.py)");
   sub->add_option("study", a->input, "study output folder, or its summary.h5")->required();
-  sub->add_option("--outdir", a->outdir, "folder for the PNGs (default: <summary folder>/figures)");
-  sub->add_flag("--quiet", a->quiet, "no output but errors");
-  sub->callback([a] { run(*a); });
+  sub->add_option("-o,--out,--outdir", a->outdir, "folder for the figures (default: <summary folder>/figures)");
+  sub->callback([a] {
+    a->quiet = !log::show_info();  // -q/--quiet, CORTEXFOLD_LOG_LEVEL (host/core/log.hpp)
+    run(*a);
+  });
 }
 
 }  // namespace cf::cli

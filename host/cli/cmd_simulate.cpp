@@ -5,6 +5,7 @@
 // Loads, validates, normalises and reorders the mesh, applies M_ab, runs the growth solver
 // (host/sim/run.hpp) and writes the HDF5 result (docs/hdf5-schema.md).
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include <cmath>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include "host/cli/commands.hpp"
 #include "host/core/atomic_file.hpp"
 #include "host/core/error.hpp"
+#include "host/core/log.hpp"
 #include "host/core/output_path.hpp"
 #include "host/io/mesh_io.hpp"
 #include "host/mesh/normalize.hpp"
@@ -124,10 +126,9 @@ void run_simulate(const SimulateArgs& a) {
                r.final_inverted);
   // The result is whole; snapshots whose diagnostics failed were warned about as they happened.
   if (r.failed_diagnostics > 0)
-    fmt::print(stderr,
-               "cortexfold: warning: {}: {} snapshot(s) with a failed diagnostic (GI = NaN; see the snapshots' "
-               "diagnostic_status attribute)\n",
-               spec.out.string(), r.failed_diagnostics);
+    spdlog::warn(
+        "{}: {} snapshot(s) with a failed diagnostic (GI = NaN; see the snapshots' diagnostic_status attribute)",
+        spec.out.string(), r.failed_diagnostics);
 }
 
 }  // namespace
@@ -136,7 +137,7 @@ void register_simulate(CLI::App& app) {
   auto args = std::make_shared<SimulateArgs>();
   auto* sub = app.add_subcommand("simulate", "run the growth model on a tet mesh and write an HDF5 result");
   sub->add_option("mesh", args->mesh, "input tet mesh (Netgen/Tallinen .mesh, Medit, Gmsh .msh, VTK .vtu)")->required();
-  sub->add_option("--out", args->out, "output HDF5 file (written atomically at the end)")->required();
+  sub->add_option("-o,--out", args->out, "output HDF5 file (written atomically at the end)")->required();
   auto* steps_opt = sub->add_option("--steps", args->steps, "number of time steps");
   auto* t_end_opt = sub->add_option("--t-end", args->t_end, "run until model time T (steps = ceil(T/dt))");
   sub->add_option("--snapshot-steps", args->snapshot_steps, "snapshot at these steps (comma-separated)")
@@ -159,8 +160,8 @@ void register_simulate(CLI::App& app) {
                   "memory the run may use (512M, 8G, ...; off: no check); default $CORTEXFOLD_MEMORY_LIMIT, else "
                   "the available memory (MemAvailable, cgroup limit). The run is refused up front when its estimate "
                   "exceeds it");
-  sub->add_flag("--quiet", args->quiet, "no progress or log lines");
   sub->callback([args, steps_opt, t_end_opt] {
+    args->quiet = !log::show_info();  // -q/--quiet, CORTEXFOLD_LOG_LEVEL (host/core/log.hpp)
     args->steps_given = steps_opt->count() > 0;
     args->t_end_given = t_end_opt->count() > 0;
     std::string cl = "cortexfold simulate " + args->mesh + " --out " + args->out;

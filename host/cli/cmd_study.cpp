@@ -15,6 +15,7 @@
 
 #include "host/cli/commands.hpp"
 #include "host/core/error.hpp"
+#include "host/core/log.hpp"
 #include "host/sim/run.hpp"
 #include "host/study/study.hpp"
 
@@ -87,7 +88,7 @@ void register_study(CLI::App& app) {
   auto* sub = app.add_subcommand(
       "study", "the perturbation study: simulate every (a, b) member, compare with the reference, summary + figures");
   sub->add_option("config", a->config, "study TOML (default: the embedded default study; see --print-default)");
-  auto* out = sub->add_option("--out", a->out, "output folder (overrides [study] out)");
+  auto* out = sub->add_option("-o,--out", a->out, "output folder (overrides [study] out)");
   sub->add_option("--member", a->member, "run only member K's simulation (a Slurm array task)")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--jobs", a->jobs,
@@ -99,10 +100,10 @@ void register_study(CLI::App& app) {
   sub->add_option("--memory-limit", a->memory_limit,
                   "memory one member's run may use (512M, 8G, ...; off: no check); default $CORTEXFOLD_MEMORY_LIMIT, "
                   "else the available memory. The study is refused up front when a run's estimate exceeds it");
-  sub->add_flag("--quiet", a->quiet, "no progress or log lines");
   sub->add_flag("--no-figures", a->no_figures, "skip the figures (make them later with `cortexfold plot OUT`)");
   sub->add_flag("--print-default", a->print_default, "print the embedded default study config and exit");
   sub->callback([a, out] {
+    a->quiet = !log::show_info();  // -q/--quiet, CORTEXFOLD_LOG_LEVEL (host/core/log.hpp)
     if (out->count() > 0 && a->out.empty()) throw UsageError("--out: must not be empty (the study's output folder)");
     run(*a);
   });

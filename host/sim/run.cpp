@@ -409,6 +409,18 @@ RunSummary run_simulation(const RunSpec& spec) {
   Progress progress(spec.label, spec.steps, "steps", spec.quiet);
   auto last_ck = std::chrono::steady_clock::now();
   const long long start_step = sim.step_count();
+  progress.begin(start_step);
+  progress.set_work_per_unit(static_cast<double>(mesh.num_tets()), "tet-steps");
+  const auto progress_t0 = std::chrono::steady_clock::now();
+  auto last_status = progress_t0 - std::chrono::hours(1);  // the first status right after the first steps
+  auto write_status = [&] {
+    if (spec.progress_file.empty()) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_status < std::chrono::seconds(2)) return;
+    last_status = now;
+    write_progress_status(spec.progress_file, {sim.step_count(), spec.steps, start_step, mesh.num_tets(),
+                                               std::chrono::duration<double>(now - progress_t0).count()});
+  };
   auto have_snapshot = [&](long long s) {
     return std::any_of(snaps.begin(), snaps.end(), [&](const h5::SnapshotRecord& r) { return r.step == s; });
   };
@@ -444,6 +456,7 @@ RunSummary run_simulation(const RunSpec& spec) {
     sim.step(static_cast<int>(target - now));
     snapshot_if_due();
     progress.update(sim.step_count(), fmt::format("t={:.4f}", sim.time()));
+    write_status();
 
     const bool by_count = spec.checkpoint_every > 0 && sim.step_count() % spec.checkpoint_every == 0;
     const bool by_time =
@@ -478,6 +491,7 @@ RunSummary run_simulation(const RunSpec& spec) {
   f.commit();
   std::error_code ec;
   fs::remove(ckpt, ec);  // the result is whole: the checkpoint is no longer needed
+  if (!spec.progress_file.empty()) fs::remove(spec.progress_file, ec);
 
   summary.steps_done = spec.steps - start_step;
   summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

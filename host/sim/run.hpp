@@ -49,6 +49,9 @@ struct RunSpec {
   bool quiet = false;
   std::string command_line;
   std::string label = "simulate";  ///< progress-line prefix
+  /// "" or where to keep this run's ProgressStatus (host/core/progress.hpp): written after the
+  /// first steps and then every 2 s, removed with the checkpoint when the result is committed.
+  std::filesystem::path progress_file;
   /// Memory the run may use (parse_memory_limit syntax: "512M", "8G", "off"); "" = the
   /// CORTEXFOLD_MEMORY_LIMIT environment variable, else the machine's available memory.
   std::string memory_limit;

@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <map>
 
 #include "host/core/error.hpp"
@@ -55,9 +56,13 @@ std::string describe_status(int status) {
 
 }  // namespace
 
-void run_member_processes(const MemberProcessSpec& spec, const std::function<void(int)>& on_done) {
+void run_member_processes(const MemberProcessSpec& spec, const std::function<void(int)>& on_done,
+                          const std::function<void(const std::vector<int>&)>& on_tick) {
   if (spec.jobs < 1) throw UsageError("--jobs must be >= 1");
   install_stop_handlers();
+  // Inherited by every child (set here, not between fork and exec: setenv is not
+  // async-signal-safe).
+  ::setenv("CORTEXFOLD_LOG_LEVEL", spec.child_log_level.c_str(), 1);
   std::map<pid_t, size_t> running;  // pid -> position in spec.members
   size_t next = 0;
   int forwarded = 0;
@@ -77,7 +82,15 @@ void run_member_processes(const MemberProcessSpec& spec, const std::function<voi
     }
     if (running.empty()) break;
     int status = 0;
-    const pid_t pid = ::waitpid(-1, &status, 0);
+    const pid_t pid = ::waitpid(-1, &status, on_tick ? WNOHANG : 0);
+    if (pid == 0) {  // WNOHANG: every child still runs
+      std::vector<int> now;
+      for (const auto& [p, k] : running) now.push_back(spec.members[k]);
+      on_tick(now);
+      const timespec pause{0, 200'000'000};
+      ::nanosleep(&pause, nullptr);  // a stop signal cuts it short
+      continue;
+    }
     if (pid < 0) {
       if (errno == EINTR) continue;  // a stop signal: forwarded at the top of the loop
       throw IoError(fmt::format("waiting for the member processes failed ({})", std::strerror(errno)));

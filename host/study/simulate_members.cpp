@@ -6,8 +6,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "host/core/error.hpp"
+#include "host/core/log.hpp"
 #include "host/core/progress.hpp"
 #include "host/gen/generate.hpp"
 #include "host/io/mesh_io.hpp"
@@ -104,6 +106,7 @@ void simulate_member(const StudyConfig& cfg, const StudyPrepared& p, const Membe
   spec.restart_foreign_checkpoint = true;
   spec.quiet = opt.quiet;
   spec.label = fmt::format("member {} {}", m.index, m.name());
+  spec.progress_file = member_progress_path(cfg.out_dir, m);
   spec.command_line = fmt::format("cortexfold study {} --member {}", opt.config_path, m.index);
   try {
     run_simulation(spec);
@@ -133,36 +136,74 @@ void resolve_jobs(const StudyConfig& cfg, const StudyOptions& opt, const StudyPr
   spec.threads_per_job = std::max(1, threads / spec.jobs);
   spec.binary = opt.binary;
   spec.quiet = opt.quiet;
+  spec.child_log_level = std::string(log::level_name(std::max(log::level(), log::Level::Warning)));
   spec.base_args = {"study"};
   if (!opt.config_path.empty()) spec.base_args.push_back(opt.config_path);
-  spec.base_args.insert(spec.base_args.end(), {"--out", fs::absolute(cfg.out_dir).string(), "--quiet", "--no-figures"});
+  spec.base_args.insert(spec.base_args.end(), {"--out", fs::absolute(cfg.out_dir).string(), "--no-figures"});
+}
+
+fs::path member_progress_path(const fs::path& out_dir, const Member& m) {
+  return member_result_path(out_dir, m).string() + ".progress";
 }
 
 void simulate_all_members(const StudyConfig& cfg, const StudyPrepared& p, const std::vector<Member>& members,
                           const StudyOptions& opt) {
-  Progress prog("study", static_cast<long long>(members.size()), "members", opt.quiet, 0.0);
-  long long done = 0;
   MemberProcessSpec jobs;
   std::vector<const Member*> pending;
   for (const Member& m : members)
     if (!member_matches(member_result_path(cfg.out_dir, m), member_run_hash(p, m))) pending.push_back(&m);
   resolve_jobs(cfg, opt, p, static_cast<int>(pending.size()), jobs);
   if (jobs.jobs > 1) {
-    done = static_cast<long long>(members.size() - pending.size());
-    prog.update(done, "");
+    // Steps summed over the members: the finished ones count whole, the running ones as their
+    // processes last wrote in <member>.h5.progress (RunSpec::progress_file).
+    const long long steps = p.steps, members_done_before = static_cast<long long>(members.size() - pending.size());
+    Progress prog("study", static_cast<long long>(members.size()) * steps, "steps", opt.quiet);
+    prog.set_work_per_unit(static_cast<double>(p.mesh.num_tets()), "tet-steps");
+    prog.begin(members_done_before * steps);
+    long long finished = members_done_before;
+    std::map<int, long long> seen_start;  // member -> step its run started from (a resumed checkpoint)
+    auto extra = [&](size_t running) {
+      return fmt::format("members {}/{} done, {} running", finished, members.size(), running);
+    };
     if (!opt.quiet)
       spdlog::info("study: {} members to run, {} at a time as processes of {} thread(s) each", pending.size(),
                    jobs.jobs, jobs.threads_per_job);
     for (const Member* m : pending) {
       jobs.members.push_back(m->index);
       jobs.names.push_back(m->name());
+      std::error_code ec;
+      fs::remove(member_progress_path(cfg.out_dir, *m), ec);  // a status left by an interrupted run
     }
-    run_member_processes(jobs, [&](int k) { prog.update(++done, members[static_cast<size_t>(k)].name()); });
-  } else {
-    for (const Member& m : members) {
-      if (m.index % opt.mpi_size == opt.mpi_rank) simulate_member(cfg, p, m, opt);
-      prog.update(++done, m.name());
-    }
+    auto on_done = [&](int k) {
+      ++finished;
+      const Member& m = members[static_cast<size_t>(k)];
+      if (!seen_start.count(k)) seen_start[k] = 0;
+      if (!opt.quiet)
+        spdlog::info("study: member {} ({}) finished; {}/{} members done", k, m.name(), finished, members.size());
+    };
+    auto on_tick = [&](const std::vector<int>& running) {
+      long long done = finished * steps;
+      for (int k : running) {
+        const auto s = read_progress_status(member_progress_path(cfg.out_dir, members[static_cast<size_t>(k)]));
+        if (!s) continue;
+        if (!seen_start.count(k)) {
+          seen_start[k] = s->start_step;
+          prog.add_before(s->start_step);  // steps of an earlier session are no work of this one
+        }
+        done += std::min(s->steps_done, steps);
+      }
+      prog.update(done, extra(running.size()));
+    };
+    run_member_processes(jobs, on_done, on_tick);
+    prog.update(static_cast<long long>(members.size()) * steps, extra(0));
+    prog.finish(extra(0));
+    return;
+  }
+  Progress prog("study", static_cast<long long>(members.size()), "members", opt.quiet, 0.0);
+  long long done = 0;
+  for (const Member& m : members) {
+    if (m.index % opt.mpi_size == opt.mpi_rank) simulate_member(cfg, p, m, opt);
+    prog.update(++done, m.name());
   }
   prog.finish();
 }

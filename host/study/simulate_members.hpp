@@ -31,6 +31,10 @@ StudyPrepared prepare_study(const StudyConfig& cfg, bool quiet);
 /// skipped when complete). A DataError names the member.
 void simulate_member(const StudyConfig& cfg, const StudyPrepared& p, const Member& m, const StudyOptions& opt);
 
+/// <out>/members/<name>.h5.progress: the ProgressStatus (host/core/progress.hpp) a running
+/// member's process keeps up to date; the study's parent sums them into its progress line.
+std::filesystem::path member_progress_path(const std::filesystem::path& out_dir, const Member& m);
+
 /// Simulates every member that is not complete: as child processes (resolve_jobs) or one after
 /// the other in this process; under MPI only this rank's share (index % size == rank).
 void simulate_all_members(const StudyConfig& cfg, const StudyPrepared& p, const std::vector<Member>& members,

@@ -61,9 +61,10 @@ TEST(Choices, TextureNamesRoundTripAndCoverTheEnum) {
     EXPECT_EQ(to_string(t.kind), t.name);
   }
   EXPECT_EQ(texture_names(), "A1, A2, A1curv");
-  EXPECT_EQ(kCompareDefaultTexture, TextureKind::A2);
-  EXPECT_EQ(kAnalyzeDefaultTexture, TextureKind::A1);
-  EXPECT_EQ(CompareOptions{}.texture, kCompareDefaultTexture);
+  // One default for every reader of a single texture (compare, analyze), first in the study's list.
+  EXPECT_EQ(kDefaultTexture, TextureKind::A1);
+  EXPECT_EQ(CompareOptions{}.texture, kDefaultTexture);
+  EXPECT_EQ(kStudyDefaultTextures[0], kDefaultTexture);
 }
 
 TEST(Choices, MassNamesRoundTripAndTheFirstIsTheDefault) {
