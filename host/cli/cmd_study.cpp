@@ -17,6 +17,7 @@
 #include "host/core/error.hpp"
 #include "host/core/log.hpp"
 #include "host/sim/run.hpp"
+#include "host/study/slurm.hpp"
 #include "host/study/study.hpp"
 
 namespace cf::cli {
@@ -26,6 +27,10 @@ struct StudyArgs {
   std::string config, out, memory_limit;
   int member = -1, jobs = -1;
   bool merge = false, slurm = false, quiet = false, no_figures = false, print_default = false;
+  // --slurm-*: override [slurm] (host/study/study_config.hpp)
+  std::string slurm_partition, slurm_account, slurm_qos, slurm_time, slurm_mem;
+  int slurm_cpus = 0;
+  std::vector<std::string> slurm_extra;
 };
 
 std::string self_path() {
@@ -50,6 +55,14 @@ void run(const StudyArgs& a) {
   }
   StudyConfig cfg = load_study_config(a.config);
   if (!a.out.empty()) cfg.out_dir = a.out;
+  if (!a.slurm_partition.empty()) cfg.slurm.partition = a.slurm_partition;
+  if (!a.slurm_account.empty()) cfg.slurm.account = a.slurm_account;
+  if (!a.slurm_qos.empty()) cfg.slurm.qos = a.slurm_qos;
+  if (!a.slurm_time.empty()) check_slurm_time(cfg.slurm.time = a.slurm_time, "--slurm-time");
+  if (!a.slurm_mem.empty()) check_slurm_memory(cfg.slurm.mem = a.slurm_mem, "--slurm-mem");
+  if (a.slurm_cpus > 0) cfg.slurm.cpus_per_task = a.slurm_cpus;
+  for (const std::string& e : a.slurm_extra) check_slurm_extra(e, "--slurm-extra");
+  cfg.slurm.extra.insert(cfg.slurm.extra.end(), a.slurm_extra.begin(), a.slurm_extra.end());
   StudyOptions o;
   o.member = a.member;
   o.jobs = a.jobs;
@@ -97,6 +110,17 @@ void register_study(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   sub->add_flag("--merge", a->merge, "only analyse the completed members and write the summary and figures");
   sub->add_flag("--slurm", a->slurm, "write a Slurm job array + dependent merge job into <out>/slurm/");
+  sub->add_option("--slurm-partition", a->slurm_partition, "--slurm: partition (overrides [slurm] partition)");
+  sub->add_option("--slurm-account", a->slurm_account, "--slurm: account ([slurm] account)");
+  sub->add_option("--slurm-qos", a->slurm_qos, "--slurm: QoS ([slurm] qos)");
+  sub->add_option("--slurm-time", a->slurm_time,
+                  "--slurm: time limit per task, e.g. 02:00:00 ([slurm] time; default: from the tet-steps)");
+  sub->add_option("--slurm-mem", a->slurm_mem,
+                  "--slurm: memory per task, e.g. 4G ([slurm] mem; default: the run estimate + margin)");
+  sub->add_option("--slurm-cpus-per-task", a->slurm_cpus, "--slurm: CPUs per task ([slurm] cpus_per_task, 2)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--slurm-extra", a->slurm_extra,
+                  "--slurm: one more sbatch option per use, e.g. --slurm-extra=--constraint=avx2 ([slurm] extra)");
   sub->add_option("--memory-limit", a->memory_limit,
                   "memory one member's run may use (512M, 8G, ...; off: no check); default $CORTEXFOLD_MEMORY_LIMIT, "
                   "else the available memory. The study is refused up front when a run's estimate exceeds it");

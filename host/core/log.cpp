@@ -85,7 +85,8 @@ Level level() { return g_level; }
 double progress_interval() { return g_progress_interval; }
 void set_progress_interval(double seconds) {
   if (!(std::isfinite(seconds) && seconds > 0))
-    throw UsageError("--progress-interval " + std::to_string(seconds) + ": the interval must be a number of seconds > 0");
+    throw UsageError("--progress-interval " + std::to_string(seconds) +
+                     ": the interval must be a number of seconds > 0");
   g_progress_interval = seconds;
 }
 bool show_info() { return g_level <= Level::Info; }

@@ -2,6 +2,10 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <regex>
 #include <sstream>
 
 #include "host/core/atomic_file.hpp"
@@ -33,11 +37,51 @@ std::string header(const SlurmOptions& o, const std::string& name, const std::st
     << "#SBATCH --ntasks=1\n"
     << "#SBATCH --time=" << o.time_limit << "\n";
   if (!o.partition.empty()) s << "#SBATCH --partition=" << o.partition << "\n";
+  if (!o.account.empty()) s << "#SBATCH --account=" << o.account << "\n";
+  if (!o.qos.empty()) s << "#SBATCH --qos=" << o.qos << "\n";
   if (!o.mem_per_task.empty()) s << "#SBATCH --mem=" << o.mem_per_task << "\n";
+  for (const std::string& e : o.extra) s << "#SBATCH " << e << "\n";
   return s.str();
 }
 
 }  // namespace
+
+std::string slurm_memory_for(double bytes) {
+  constexpr double kMiB = 1024.0 * 1024.0;
+  return std::to_string(static_cast<long long>(std::ceil((1.25 * bytes + 512 * kMiB) / kMiB))) + "M";
+}
+
+std::string slurm_time_for(double tet_steps, double rate, int cpus) {
+  const double run = tet_steps / (rate * std::max(1, cpus));
+  const long long quarters = static_cast<long long>(std::ceil((2 * run + 600) / 900));
+  const long long minutes = quarters * 15, days = minutes / 1440, h = (minutes % 1440) / 60, m = minutes % 60;
+  char buf[48];
+  if (days > 0)
+    std::snprintf(buf, sizeof buf, "%lld-%02lld:%02lld:00", days, h, m);
+  else
+    std::snprintf(buf, sizeof buf, "%02lld:%02lld:00", h, m);
+  return buf;
+}
+
+void check_slurm_time(const std::string& t, const std::string& where) {
+  static const std::regex re(R"(^(\d+-\d+(:\d+){0,2}|\d+(:\d+){0,2})$)");
+  if (!std::regex_match(t, re))
+    throw UsageError(where + ": '" + t +
+                     "' is not a Slurm time limit; use MM, HH:MM:SS or D-HH:MM:SS (e.g. 02:30:00, 1-12:00:00)");
+}
+
+void check_slurm_memory(const std::string& m, const std::string& where) {
+  static const std::regex re(R"(^[1-9]\d*[KMGT]?$)");
+  if (!std::regex_match(m, re))
+    throw UsageError(where + ": '" + m +
+                     "' is not a Slurm memory size; use a whole number with K, M, G or T (e.g. 4G)");
+}
+
+void check_slurm_extra(const std::string& line, const std::string& where) {
+  if (line.size() < 3 || line.rfind("--", 0) != 0 || line.find_first_of("\n\r") != std::string::npos)
+    throw UsageError(where + ": '" + line +
+                     "' is not one sbatch option; give it as --name or --name=value (e.g. --constraint=avx2)");
+}
 
 SlurmScripts write_slurm_scripts(const SlurmOptions& o) {
   if (o.members <= 0) throw UsageError("--slurm: the study has no members");
@@ -59,7 +103,7 @@ SlurmScripts write_slurm_scripts(const SlurmOptions& o) {
       << "# A member that was interrupted (pre-empted, time limit) resumes from its checkpoint when\n"
       << "# the task is requeued or the array is resubmitted; finished members are skipped.\n"
       << "exec " << q(o.binary.string()) << " study" << cfg << " --out " << q(o.out_dir.string())
-      << " --member \"$SLURM_ARRAY_TASK_ID\" --quiet\n";
+      << " --member \"$SLURM_ARRAY_TASK_ID\"\n";
   std::ostringstream mer;
   mer << header(o, o.job_name + "-merge", "merge.log", o.cpus_per_task) << "set -euo pipefail\n"
       << "export OMP_NUM_THREADS=\"${SLURM_CPUS_PER_TASK:-" << o.cpus_per_task << "}\"\n"

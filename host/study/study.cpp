@@ -30,8 +30,23 @@ fs::path run_study(const StudyConfig& cfg, const StudyOptions& opt) {
   check_writable(cfg.out_dir / "summary.h5");
   if (opt.slurm) {
     // The reference mesh is generated here, once, so the array tasks do not all generate it.
-    prepare_study(cfg, opt.quiet);
+    const StudyPrepared p = prepare_study(cfg, opt.quiet);
     SlurmOptions so;
+    const SlurmConfig& sc = cfg.slurm;
+    so.partition = sc.partition;
+    so.account = sc.account;
+    so.qos = sc.qos;
+    so.cpus_per_task = sc.cpus_per_task;
+    so.extra = sc.extra;
+    const double rate = sc.tet_steps_per_cpu_second > 0 ? sc.tet_steps_per_cpu_second : kTetStepsPerCpuSecond;
+    const double tet_steps = static_cast<double>(p.steps) * static_cast<double>(p.mesh.num_tets());
+    so.time_limit = sc.time.empty() ? slurm_time_for(tet_steps, rate, sc.cpus_per_task) : sc.time;
+    so.mem_per_task = sc.mem.empty() ? slurm_memory_for(static_cast<double>(p.run_memory.total())) : sc.mem;
+    if (!opt.quiet)
+      spdlog::info(
+          "study: Slurm tasks of {} CPUs, --time={} ({}: {:.3g} tet-steps at {:.3g} per CPU-second), --mem={} ({})",
+          so.cpus_per_task, so.time_limit, sc.time.empty() ? "estimated" : "given", tet_steps, rate, so.mem_per_task,
+          sc.mem.empty() ? "run estimate x 1.25 + 512 MiB" : "given");
     so.binary = opt.binary;
     so.config = opt.config_path.empty() ? fs::path() : fs::absolute(opt.config_path);
     so.out_dir = fs::absolute(cfg.out_dir);

@@ -10,6 +10,7 @@
 #include "host/core/error.hpp"
 #include "host/core/input_file.hpp"
 #include "host/core/toml_reader.hpp"
+#include "host/study/slurm.hpp"
 
 namespace cf {
 namespace fs = std::filesystem;
@@ -50,7 +51,7 @@ textures = ["A1", "A2"]
 
 namespace {
 
-const std::vector<std::string> kStudySections = {"study", "mesh", "grid", "snapshots", "analysis", "parallel"};
+const std::vector<std::string> kStudySections = {"study", "mesh", "grid", "snapshots", "analysis", "parallel", "slurm"};
 
 AxisRange read_axis(StrictTable& g, const std::string& key) {
   std::vector<double> v;
@@ -221,6 +222,24 @@ void read_parallel_section(StrictTable& top, StudyConfig& c) {
   par.finish();
 }
 
+void read_slurm_section(StrictTable& top, StudyConfig& c) {
+  StrictTable sl = top.sub("slurm");
+  SlurmConfig& s = c.slurm;
+  sl.get("partition", s.partition);
+  sl.get("account", s.account);
+  sl.get("qos", s.qos);
+  sl.get("time", s.time);
+  if (sl.has("time")) check_slurm_time(s.time, sl.where("time"));
+  sl.get("mem", s.mem);
+  if (sl.has("mem")) check_slurm_memory(s.mem, sl.where("mem"));
+  sl.get("cpus_per_task", s.cpus_per_task, [](long long n) { return n >= 1 && n <= 4096 ? "" : "must be 1 to 4096"; });
+  sl.get("extra", s.extra);
+  for (const std::string& e : s.extra) check_slurm_extra(e, sl.where("extra"));
+  sl.get("tet_steps_per_cpu_second", s.tet_steps_per_cpu_second,
+         [](double r) { return r > 0 && std::isfinite(r) ? "" : "must be > 0 (tet-steps per CPU-second)"; });
+  sl.finish();
+}
+
 }  // namespace
 
 StudyConfig parse_study_config(const std::string& text, const std::string& source, const fs::path& base_dir) {
@@ -235,6 +254,7 @@ StudyConfig parse_study_config(const std::string& text, const std::string& sourc
   read_snapshots_section(top, c);
   read_analysis_section(top, c);
   read_parallel_section(top, c);
+  read_slurm_section(top, c);
   // The model's sections go to the simulation's own strict parser; top.finish() is not called
   // because those keys are read there (every study section above was finished).
   apply_toml_table(root, source, c.sim, kStudySections);

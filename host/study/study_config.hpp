@@ -28,6 +28,17 @@ inline constexpr long long kMaxSmoothSteps = 10000;
 /// Largest [analysis] eigenpairs (as `cortexfold compare --eigenpairs`).
 inline constexpr long long kMaxEigenpairs = 500;
 
+/// [slurm]: how `cortexfold study --slurm` fits the job scripts to the cluster; each key also a
+/// --slurm-<key> option of `study` (the option wins). time and mem left out: computed from the
+/// run's estimate (host/study/slurm.hpp, slurm_time_for and slurm_memory_for).
+struct SlurmConfig {
+  std::string partition, account, qos;  ///< "" = the cluster's defaults
+  std::string time, mem;                ///< "" = from the estimate
+  int cpus_per_task = 2;
+  std::vector<std::string> extra;       ///< more sbatch options, one #SBATCH line each
+  double tet_steps_per_cpu_second = 0;  ///< rate of the time estimate; 0 = kTetStepsPerCpuSecond
+};
+
 struct StudyConfig {
   std::string name = "study";
   std::filesystem::path out_dir = "out";
@@ -55,6 +66,8 @@ struct StudyConfig {
   /// 0 = auto: one per OpenMP thread, each on one thread, capped by the memory limit and the
   /// number of members still to run; 1 = one after the other with every thread.
   long long jobs = 0;
+  // [slurm]
+  SlurmConfig slurm;
   // model
   SimConfig sim;
   bool render = true;  ///< store the surfaces and eigenfunctions the figures need
