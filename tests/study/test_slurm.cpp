@@ -34,7 +34,7 @@ TEST(Slurm, TimeFromTetStepsIsDoubledPlusTenMinutesRoundedUpToQuarterHours) {
 TEST(Slurm, MemoryIsTheEstimateTimesOneQuarterMorePlus512MiB) {
   EXPECT_EQ(slurm_memory_for(0), "512M");
   EXPECT_EQ(slurm_memory_for(1024.0 * 1024 * 1024), "1792M");  // 1.25 GiB + 512 MiB
-  EXPECT_EQ(slurm_memory_for(1), "513M");                       // rounded up
+  EXPECT_EQ(slurm_memory_for(1), "513M");                      // rounded up
 }
 
 TEST(Slurm, ValuesAreCheckedNamingWhere) {
@@ -43,7 +43,8 @@ TEST(Slurm, ValuesAreCheckedNamingWhere) {
   for (const char* m : {"4G", "1500M", "1024"}) EXPECT_NO_THROW(check_slurm_memory(m, "x"));
   for (const char* m : {"4GB", "0", "", "1.5G"}) EXPECT_THROW(check_slurm_memory(m, "x"), UsageError);
   EXPECT_NO_THROW(check_slurm_extra("--constraint=avx2", "x"));
-  for (const char* e : {"constraint=avx2", "--", "--a\n#SBATCH --b"}) EXPECT_THROW(check_slurm_extra(e, "x"), UsageError);
+  for (const char* e : {"constraint=avx2", "--", "--a\n#SBATCH --b"})
+    EXPECT_THROW(check_slurm_extra(e, "x"), UsageError);
   try {
     check_slurm_time("soon", "study.toml:3: slurm.time");
     FAIL();
