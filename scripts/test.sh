@@ -47,7 +47,7 @@ seed_test_costs() {
 if has format; then
   t=$(date +%s)
   stage "format"
-  bash scripts/install-deps.sh
+  bash scripts/install-deps.sh --tier test
   bash scripts/check-format.sh
   lap "format" "$t"
 fi
@@ -55,7 +55,7 @@ fi
 if has release; then
   t=$(date +%s)
   stage "dependencies and release build"
-  bash scripts/setup.sh
+  bash scripts/setup.sh --tier test
   lap "release build (with dependencies)" "$t"
   t=$(date +%s)
   stage "release tests"
@@ -63,7 +63,7 @@ if has release; then
   ctest --preset release
   lap "release tests" "$t"
 else
-  bash scripts/install-deps.sh
+  bash scripts/install-deps.sh --tier test
 fi
 
 if has tidy; then

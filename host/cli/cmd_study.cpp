@@ -15,8 +15,10 @@
 
 #include "host/cli/commands.hpp"
 #include "host/core/error.hpp"
+#include "host/core/log.hpp"
 #include "host/core/output_path.hpp"
 #include "host/sim/run.hpp"
+#include "host/study/slurm.hpp"
 #include "host/study/study.hpp"
 
 namespace cf::cli {
@@ -26,6 +28,10 @@ struct StudyArgs {
   std::string config, out, memory_limit;
   int member = -1, jobs = -1;
   bool merge = false, slurm = false, quiet = false, no_figures = false, print_default = false;
+  // --slurm-*: override [slurm] (host/study/study_config.hpp)
+  std::string slurm_partition, slurm_account, slurm_qos, slurm_time, slurm_mem;
+  int slurm_cpus = 0;
+  std::vector<std::string> slurm_extra;
 };
 
 std::string self_path() {
@@ -51,6 +57,14 @@ void run(const StudyArgs& a) {
   if (a.jobs >= 0) check_threads_option(a.jobs, "--jobs", "one per thread");
   StudyConfig cfg = load_study_config(a.config);
   if (!a.out.empty()) cfg.out_dir = a.out;
+  if (!a.slurm_partition.empty()) cfg.slurm.partition = a.slurm_partition;
+  if (!a.slurm_account.empty()) cfg.slurm.account = a.slurm_account;
+  if (!a.slurm_qos.empty()) cfg.slurm.qos = a.slurm_qos;
+  if (!a.slurm_time.empty()) check_slurm_time(cfg.slurm.time = a.slurm_time, "--slurm-time");
+  if (!a.slurm_mem.empty()) check_slurm_memory(cfg.slurm.mem = a.slurm_mem, "--slurm-mem");
+  if (a.slurm_cpus > 0) cfg.slurm.cpus_per_task = a.slurm_cpus;
+  for (const std::string& e : a.slurm_extra) check_slurm_extra(e, "--slurm-extra");
+  cfg.slurm.extra.insert(cfg.slurm.extra.end(), a.slurm_extra.begin(), a.slurm_extra.end());
   // The output folder refused up front (a file, a device, an input, not writable), before any
   // member runs.
   std::vector<CommandPath> inputs;
@@ -95,7 +109,7 @@ void register_study(CLI::App& app) {
   auto* sub = app.add_subcommand(
       "study", "the perturbation study: simulate every (a, b) member, compare with the reference, summary + figures");
   sub->add_option("config", a->config, "study TOML (default: the embedded default study; see --print-default)");
-  auto* out = sub->add_option("--out", a->out, "output folder (overrides [study] out)");
+  auto* out = sub->add_option("-o,--out", a->out, "output folder (overrides [study] out)");
   sub->add_option("--member", a->member, "run only member K's simulation (a Slurm array task)")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--jobs", a->jobs,
@@ -104,13 +118,24 @@ void register_study(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   sub->add_flag("--merge", a->merge, "only analyse the completed members and write the summary and figures");
   sub->add_flag("--slurm", a->slurm, "write a Slurm job array + dependent merge job into <out>/slurm/");
+  sub->add_option("--slurm-partition", a->slurm_partition, "--slurm: partition (overrides [slurm] partition)");
+  sub->add_option("--slurm-account", a->slurm_account, "--slurm: account ([slurm] account)");
+  sub->add_option("--slurm-qos", a->slurm_qos, "--slurm: QoS ([slurm] qos)");
+  sub->add_option("--slurm-time", a->slurm_time,
+                  "--slurm: time limit per task, e.g. 02:00:00 ([slurm] time; default: from the tet-steps)");
+  sub->add_option("--slurm-mem", a->slurm_mem,
+                  "--slurm: memory per task, e.g. 4G ([slurm] mem; default: the run estimate + margin)");
+  sub->add_option("--slurm-cpus-per-task", a->slurm_cpus, "--slurm: CPUs per task ([slurm] cpus_per_task, 2)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--slurm-extra", a->slurm_extra,
+                  "--slurm: one more sbatch option per use, e.g. --slurm-extra=--constraint=avx2 ([slurm] extra)");
   sub->add_option("--memory-limit", a->memory_limit,
                   "memory one member's run may use (512M, 8G, ...; off: no check); default $CORTEXFOLD_MEMORY_LIMIT, "
                   "else the available memory. The study is refused up front when a run's estimate exceeds it");
-  sub->add_flag("--quiet", a->quiet, "no progress or log lines");
   sub->add_flag("--no-figures", a->no_figures, "skip the figures (make them later with `cortexfold plot OUT`)");
   sub->add_flag("--print-default", a->print_default, "print the embedded default study config and exit");
   sub->callback([a, out] {
+    a->quiet = !log::show_info();  // -q/--quiet, CORTEXFOLD_LOG_LEVEL (host/core/log.hpp)
     if (out->count() > 0 && a->out.empty()) throw UsageError("--out: must not be empty (the study's output folder)");
     run(*a);
   });
