@@ -27,6 +27,5 @@ void install_stop_handlers() {
 }
 
 int stop_requested() { return g_signal.load(); }
-void clear_stop_request() { g_signal.store(0); }
 
 }  // namespace cf

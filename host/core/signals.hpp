@@ -8,7 +8,5 @@ namespace cf {
 void install_stop_handlers();
 /// The signal number received, or 0.
 int stop_requested();
-/// Clears the flag (tests).
-void clear_stop_request();
 
 }  // namespace cf

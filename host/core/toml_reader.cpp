@@ -5,7 +5,6 @@
 #include <sstream>
 
 #include "host/core/error.hpp"
-#include "host/core/input_file.hpp"
 
 namespace cf {
 
@@ -180,10 +179,6 @@ toml::table parse_toml_string(const std::string& text, const std::string& name) 
     throw UsageError(name + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) + ": " +
                      std::string(e.description()));
   }
-}
-
-toml::table parse_toml_file(const std::string& path) {
-  return parse_toml_string(read_input_file(path, "configuration file"), path);
 }
 
 }  // namespace cf

@@ -46,9 +46,6 @@ class StrictTable {
   static const toml::table& empty();
 };
 
-/// Parses a TOML file (UsageError with file:line:column on syntax errors, IoError when it
-/// cannot be read).
-toml::table parse_toml_file(const std::string& path);
 /// Parses TOML text (for embedded defaults and tests); `name` is used in messages.
 toml::table parse_toml_string(const std::string& text, const std::string& name);
 

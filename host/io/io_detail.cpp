@@ -16,6 +16,7 @@
 #include <type_traits>
 
 #include "host/core/input_file.hpp"
+#include "host/core/memory_limit.hpp"
 
 namespace cf::io_detail {
 
@@ -278,39 +279,15 @@ std::string base64_decode(std::string_view text, const std::string& file, long l
 
 ReaderMemoryLimit reader_memory_limit() {
   ReaderMemoryLimit m;
-  if (const char* env = std::getenv("CORTEXFOLD_MEMORY_LIMIT"); env && *env) {
-    const std::string v = env;
-    if (v == "off") return m;
-    char* end = nullptr;
-    const double x = std::strtod(v.c_str(), &end);
-    const std::string suffix = end ? std::string(end) : std::string();
-    double mult = 1;
-    if (suffix == "K" || suffix == "k")
-      mult = 1024.0;
-    else if (suffix == "M" || suffix == "m")
-      mult = 1024.0 * 1024;
-    else if (suffix == "G" || suffix == "g")
-      mult = 1024.0 * 1024 * 1024;
-    else if (suffix == "T" || suffix == "t")
-      mult = 1024.0 * 1024 * 1024 * 1024;
-    else if (!suffix.empty())
-      return m;  // malformed: the run's own check reports it with the option's name
-    if (std::isfinite(x) && x > 0) {
-      m.bytes = x * mult;
-      m.source = "CORTEXFOLD_MEMORY_LIMIT";
-    }
-    return m;
+  MemoryLimit lim;
+  try {
+    lim = resolve_memory_limit("");
+  } catch (const UsageError&) {
+    return m;  // malformed: the run's own check reports it with the variable's name
   }
-  std::ifstream is("/proc/meminfo");
-  std::string line;
-  while (std::getline(is, line)) {
-    if (line.rfind("MemAvailable:", 0) != 0) continue;
-    const double kb = std::strtod(line.c_str() + 13, nullptr);
-    if (kb > 0) {
-      m.bytes = kb * 1024;
-      m.source = "MemAvailable in /proc/meminfo";
-    }
-    break;
+  if (lim.enforce) {
+    m.bytes = static_cast<double>(lim.bytes);
+    m.source = lim.source;
   }
   return m;
 }

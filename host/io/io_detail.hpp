@@ -137,10 +137,9 @@ std::string base64_encode(const void* data, std::size_t n);
 std::string base64_decode(std::string_view text, const std::string& file, long line);
 
 /// Bytes a reader may allocate for decoded (e.g. decompressed) data, with where the number comes
-/// from: $CORTEXFOLD_MEMORY_LIMIT when set (bytes with an optional K/M/G/T binary suffix, as
-/// for `simulate --memory-limit`; "off": no bound), else MemAvailable of /proc/meminfo; 0 when
-/// unknown (no bound). Read here because host/io sits below host/sim, whose run check parses the
-/// same variable.
+/// from: resolve_memory_limit("") of host/core/memory_limit.hpp ($CORTEXFOLD_MEMORY_LIMIT, else
+/// the available memory); 0 when unknown, "off" or malformed (no bound: the run's own check
+/// reports a malformed value).
 struct ReaderMemoryLimit {
   double bytes = 0;
   std::string source;

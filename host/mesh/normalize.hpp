@@ -12,8 +12,6 @@ namespace cf {
 struct Normalization {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< c, input units
   real_t scale = 1.0;                                ///< s, input units per normalised unit
-  Eigen::Vector3d to_normalized(const Eigen::Vector3d& x) const { return (x - center) / scale; }
-  Eigen::Vector3d to_input(const Eigen::Vector3d& xn) const { return center + scale * xn; }
 };
 
 /// Computes (c, s) from the nodes (throws DataError if all nodes coincide).

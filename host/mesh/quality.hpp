@@ -1,7 +1,6 @@
 #pragma once
-// Tet-mesh quality measures. (Header drafted by the lead for `cortexfold info`; the
-// generation engineer owns and implements it in host/mesh/quality.cpp — extend freely,
-// keep these names.)
+// Tet-mesh quality measures (`cortexfold info`, `cortexfold mesh`), implemented in
+// host/mesh/quality.cpp.
 //
 // Conventions. A tet is given by its corners (a, b, c, d) with signed volume
 // V = det[b-a, c-a, d-a]/6 (positive after validate_tet_mesh). The measures use the signed V,
@@ -42,7 +41,7 @@ struct MeshQuality {
   index_t min_altitude_tet = -1;                 ///< tet with the smallest altitude (0-based)
   std::array<size64_t, 10> radius_ratio_hist{};  ///< counts in [0,0.1), ..., [0.9,1.0]
   std::array<size64_t, 9> dihedral_hist{};       ///< min-dihedral counts in [0,10), ..., [80,90] deg
-  // --- added by the generation engineer: the rest of min/mean/max per measure.
+  // The rest of min/mean/max per measure.
   index_t num_tets = 0;
   index_t num_inverted = 0;         ///< tets with signed volume <= 0
   real_t max_min_dihedral_deg = 0;  ///< largest per-tet min dihedral (<= 70.5288)

@@ -25,6 +25,7 @@ void write_checkpoint(File& f, const CheckpointState& s, const std::vector<doubl
   write_perturbation(f, perturbation);
   f.set_attr("/checkpoint", "total_steps", total_steps);
   for (const auto& snap : snapshots) write_snapshot(f, snap);
+  if (s.identity) write_run_identity(f, *s.identity);
 }
 
 CheckpointRecord read_checkpoint_state(const File& f) {
@@ -46,6 +47,7 @@ CheckpointRecord read_checkpoint_state(const File& f) {
   if (r.x.size() != 3 * static_cast<std::size_t>(s.num_nodes) || r.v.size() != r.x.size() || dx != want || dv != want)
     throw DataError("checkpoint-mismatch", f.path().string() + ": /checkpoint/x or /checkpoint/v has the wrong shape");
   if (f.has_attr("/checkpoint", "total_steps")) r.total_steps = f.attr_int("/checkpoint", "total_steps");
+  s.identity = read_run_identity(f);
   return r;
 }
 

@@ -4,6 +4,7 @@
 //   /checkpoint attributes         t, dt (float64), step, num_nodes, num_tets (int64),
 //                                  config_json (string: the resolved configuration),
 //                                  total_steps (int64, written by the run driver)
+//   root attributes                run_hash, run_identity (strings, as in the result)
 //   /perturbation                  as in the result (schema.hpp)
 //   /snapshots/<step>              every snapshot taken so far (schema.hpp)
 // A checkpoint is rewritten whole each time (File::create + commit), never edited. x and v
@@ -25,6 +26,9 @@ struct CheckpointState {
   double dt = 0;          ///< time step the run uses
   std::int64_t num_nodes = 0, num_tets = 0;
   std::string config_json;  ///< resolved configuration (sim_config_to_json)
+  /// Root attributes run_hash, run_identity: written by write_checkpoint (when given), read by
+  /// read_checkpoint_state (when stored).
+  std::optional<RunIdentityRecord> identity;
 };
 
 /// The /checkpoint group alone: x, v (#N x 3 each, row-major) and the state's attributes.
@@ -32,7 +36,7 @@ void write_checkpoint_state(File& f, const CheckpointState& s, const std::vector
                             const std::vector<double>& v);
 
 /// A whole checkpoint file: the /checkpoint group, /perturbation, the total_steps attribute
-/// of /checkpoint, then the snapshots.
+/// of /checkpoint, the snapshots, then the run identity.
 void write_checkpoint(File& f, const CheckpointState& s, const std::vector<double>& x, const std::vector<double>& v,
                       const PerturbationRecord& perturbation, std::int64_t total_steps,
                       const std::vector<SnapshotRecord>& snapshots);

@@ -422,7 +422,6 @@ File::File(File&& o) noexcept
       tmp_(std::move(o.tmp_)),
       writable_(o.writable_),
       committed_(o.committed_),
-      in_place_(o.in_place_),
       atomic_(std::move(o.atomic_)) {}
 
 File& File::operator=(File&& o) noexcept {
@@ -434,7 +433,6 @@ File& File::operator=(File&& o) noexcept {
     tmp_ = std::move(o.tmp_);
     writable_ = o.writable_;
     committed_ = o.committed_;
-    in_place_ = o.in_place_;
     atomic_ = std::move(o.atomic_);
   }
   return *this;

@@ -44,10 +44,10 @@ class File {
   /// written via create()+commit() each time, and for `cortexfold analyze` adding groups: that
   /// copies to a temp, edits, and renames on commit()).
   static File open_update(const std::filesystem::path& path);
-  // (Output engineer) open_update always works on a copy: the complete file is copied to
+  // open_update always works on a copy: the complete file is copied to
   // cf::temp_path_for(path) and opened read-write there; the original is untouched until
   // commit() renames the copy over it, and destruction without commit() discards the copy.
-  // Refuses incomplete files like open_read. (in_place_ below is therefore always false.)
+  // Refuses incomplete files like open_read.
   //
   // After an IoError from a full disk / file-size limit, HDF5 1.10 cannot release the failed
   // file (a closed-failed id stays registered until exit); the library's atexit clean-up is
@@ -75,16 +75,16 @@ class File {
   std::vector<std::int64_t> read_int64(const std::string& path, std::vector<hsize_t>* dims = nullptr) const;
   std::vector<std::uint8_t> read_uint8(const std::string& path, std::vector<hsize_t>* dims = nullptr) const;
   std::string read_string(const std::string& path) const;
-  /// Shape of an existing dataset without reading it ({} for a scalar). Added by the output
-  /// engineer. DataError naming the file when `path` is missing or not a dataset.
+  /// Shape of an existing dataset without reading it ({} for a scalar). DataError naming the
+  /// file when `path` is missing or not a dataset.
   std::vector<hsize_t> dims(const std::string& path) const;
 
   // Attributes on a group or dataset (created or replaced).
   void set_attr(const std::string& obj_path, const std::string& name, double v);
   void set_attr(const std::string& obj_path, const std::string& name, std::int64_t v);
   void set_attr(const std::string& obj_path, const std::string& name, const std::string& v);
-  /// (Output engineer, add-only) convenience: a plain int would be ambiguous between the
-  /// double and int64 overloads; it is stored as int64. A C string is stored as a string.
+  /// A plain int (ambiguous between the double and int64 overloads) is stored as int64. A C
+  /// string is stored as a string.
   void set_attr(const std::string& obj_path, const std::string& name, int v) {
     set_attr(obj_path, name, static_cast<std::int64_t>(v));
   }
@@ -108,9 +108,9 @@ class File {
   File() = default;
   hid_t fid_ = -1;
   std::filesystem::path final_, tmp_;
-  bool writable_ = false, committed_ = false, in_place_ = false;
-  // Added by the output engineer: owns the temporary sibling (removed on destruction without
-  // commit(); fsync + rename on commit()). Null for read-only files.
+  bool writable_ = false, committed_ = false;
+  // Owns the temporary sibling (removed on destruction without commit(); fsync + rename on
+  // commit()). Null for read-only files.
   std::unique_ptr<AtomicOutput> atomic_;
 };
 

@@ -10,6 +10,7 @@ void write_result(File& f, const ResultHeader& h, const TetMesh& mesh, const Nor
   write_perturbation(f, h.perturbation);
   f.set_attr("/", "total_steps", h.total_steps);
   for (const auto& s : snapshots) write_snapshot(f, s);
+  if (h.identity) write_run_identity(f, *h.identity);
 }
 
 std::int64_t read_total_steps(const File& f) { return f.attr_int("/", "total_steps"); }
@@ -24,6 +25,7 @@ ResultRecord read_result(const File& f, bool with_nodes) {
   r.surface = read_surface_group(f);
   r.header.perturbation = read_perturbation(f);
   r.header.total_steps = read_total_steps(f);
+  r.header.identity = read_run_identity(f);
   for (std::int64_t s : list_snapshots(f)) r.snapshots.push_back(read_snapshot(f, s, with_nodes));
   return r;
 }

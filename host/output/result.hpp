@@ -22,15 +22,16 @@ namespace cf::h5 {
 
 /// What a result holds besides the mesh and the snapshots.
 struct ResultHeader {
-  std::string command_line;         ///< root attribute command_line (provenance)
-  std::int64_t omp_threads = 0;     ///< root attribute omp_threads (provenance)
-  ConfigText config;                ///< /config/toml (as given), /config/json (resolved)
-  PerturbationRecord perturbation;  ///< /perturbation
-  std::int64_t total_steps = 0;     ///< root attribute total_steps: the run's last step
+  std::string command_line;                   ///< root attribute command_line (provenance)
+  std::int64_t omp_threads = 0;               ///< root attribute omp_threads (provenance)
+  ConfigText config;                          ///< /config/toml (as given), /config/json (resolved)
+  PerturbationRecord perturbation;            ///< /perturbation
+  std::int64_t total_steps = 0;               ///< root attribute total_steps: the run's last step
+  std::optional<RunIdentityRecord> identity;  ///< root attributes run_hash, run_identity
 };
 
 /// Writes a whole result in the order provenance, /config, /mesh (+ surface), /perturbation,
-/// total_steps, snapshots (ascending as given). `mesh` in normalised units, unperturbed.
+/// total_steps, snapshots (ascending as given), run identity (when given). `mesh` in normalised units, unperturbed.
 void write_result(File& f, const ResultHeader& h, const TetMesh& mesh, const Normalization& norm,
                   const TetSurface& surface, const std::vector<SnapshotRecord>& snapshots);
 

@@ -481,6 +481,27 @@ void write_xdmf(const fs::path& h5_path, const fs::path& xdmf_path) {
   write_file_atomically(xdmf_path, [&](std::ostream& os) { os << text; });
 }
 
+// ------------------------------------------------------------------------------ run identity
+
+void write_run_identity(File& f, const RunIdentityRecord& id) {
+  f.set_attr("/", "run_hash", id.hash);
+  f.set_attr("/", "run_identity", id.json);
+}
+
+std::optional<RunIdentityRecord> read_run_identity(const File& f) {
+  if (!f.has_attr("/", "run_hash")) return std::nullopt;
+  if (!f.has_attr("/", "run_identity"))
+    throw DataError("h5-schema", f.path().string() + ": has the attribute run_hash but not run_identity");
+  return RunIdentityRecord{f.attr_string("/", "run_hash"), f.attr_string("/", "run_identity")};
+}
+
+std::optional<std::string> read_run_hash(const File& f) {
+  if (!f.has_attr("/", "run_hash")) return std::nullopt;
+  return f.attr_string("/", "run_hash");
+}
+
+// ------------------------------------------------------------------------------ arrays
+
 std::vector<double> to_std_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
 
 Eigen::VectorXd read_vector(const File& f, const std::string& path) {
@@ -488,6 +509,27 @@ Eigen::VectorXd read_vector(const File& f, const std::string& path) {
   std::vector<double> v = f.read_double(path, &d);
   if (d.size() != 1) throw DataError("h5-schema", f.path().string() + ": dataset " + path + " is not one-dimensional");
   return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+namespace {
+
+template <class T>
+std::vector<T> with_count(const File& f, const std::string& path, std::vector<T> v, std::size_t n,
+                          const std::string& note) {
+  if (v.size() != n)
+    throw DataError("h5-schema", f.path().string() + ": " + path + " has " + std::to_string(v.size()) +
+                                     " values, expected " + std::to_string(n) + note);
+  return v;
+}
+
+}  // namespace
+
+std::vector<double> read_double_n(const File& f, const std::string& path, std::size_t n, const std::string& note) {
+  return with_count(f, path, f.read_double(path), n, note);
+}
+
+std::vector<std::int32_t> read_int32_n(const File& f, const std::string& path, std::size_t n, const std::string& note) {
+  return with_count(f, path, f.read_int32(path), n, note);
 }
 
 }  // namespace cf::h5

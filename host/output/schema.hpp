@@ -25,6 +25,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -133,6 +134,22 @@ bool has_perturbation(const File& f);
 /// DataError naming the file when /perturbation or one of its parts is missing or mis-shaped.
 PerturbationRecord read_perturbation(const File& f);
 
+/// Root attributes run_hash and run_identity of a result or checkpoint: the identity of the run
+/// that computed its bits, as host/sim/run_identity.hpp computes it (docs/hdf5-schema.md §2.1).
+///   hash   run_hash, 16 hex digits (FNV-1a 64 of the identity's "key=value\n" lines)
+///   json   run_identity, a JSON object {key: value, ...} in the identity's order
+struct RunIdentityRecord {
+  std::string hash, json;
+  bool operator==(const RunIdentityRecord&) const = default;
+};
+void write_run_identity(File& f, const RunIdentityRecord& id);
+/// nullopt when the file has no run_hash (written before cortexfold recorded it); DataError
+/// naming the file when it has run_hash but not run_identity.
+std::optional<RunIdentityRecord> read_run_identity(const File& f);
+/// Root attribute run_hash alone (results, checkpoints and member analyses carry it), nullopt
+/// when absent.
+std::optional<std::string> read_run_hash(const File& f);
+
 /// Writes an XDMF 3 sidecar (atomically) for the complete file `h5_path`.
 ///   With a surface group and snapshots: one Temporal collection "run" with, per snapshot
 ///   (ascending step), a Spatial collection "step_<step>" holding <Time Value="t"/> and
@@ -152,5 +169,11 @@ void write_xdmf(const std::filesystem::path& h5_path, const std::filesystem::pat
 /// dataset back as a vector (DataError naming the file and dataset when it is not 1-D).
 std::vector<double> to_std_vector(const Eigen::VectorXd& v);
 Eigen::VectorXd read_vector(const File& f, const std::string& path);
+
+/// The values of dataset `path` when there are exactly n of them (any shape); DataError
+/// "h5-schema" naming the file and dataset otherwise: "<path> has k values, expected n<note>".
+std::vector<double> read_double_n(const File& f, const std::string& path, std::size_t n, const std::string& note = "");
+std::vector<std::int32_t> read_int32_n(const File& f, const std::string& path, std::size_t n,
+                                       const std::string& note = "");
 
 }  // namespace cf::h5

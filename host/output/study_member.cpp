@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "host/core/error.hpp"
+#include "host/output/schema.hpp"
 
 namespace cf::h5 {
 
@@ -27,6 +28,26 @@ std::string status_codes_legend() {
   for (const auto& i : kComparisonStatuses) {
     if (!s.empty()) s += ' ';
     s += std::to_string(static_cast<int>(i.status)) + "=" + std::string(i.name);
+  }
+  return s;
+}
+
+std::vector<std::int32_t> status_codes(const std::vector<ComparisonStatus>& s) {
+  std::vector<std::int32_t> c;
+  c.reserve(s.size());
+  for (ComparisonStatus x : s) c.push_back(static_cast<std::int32_t>(x));
+  return c;
+}
+
+std::vector<ComparisonStatus> statuses_from_codes(const File& f, const std::string& path,
+                                                  const std::vector<std::int32_t>& codes) {
+  std::vector<ComparisonStatus> s;
+  s.reserve(codes.size());
+  for (std::int32_t c : codes) {
+    if (c < 0 || c >= static_cast<std::int32_t>(kComparisonStatuses.size()))
+      throw DataError("h5-schema", f.path().string() + ": " + path + " holds " + std::to_string(c) +
+                                       ", not a status code (" + status_codes_legend() + ")");
+    s.push_back(static_cast<ComparisonStatus>(c));
   }
   return s;
 }
@@ -70,6 +91,27 @@ std::vector<StudyMemberDetail> parse_study_member_detail(const std::string& json
   return out;
 }
 
+void write_eigen_group(File& f, const std::string& grp, const StudyMemberEigen& e,
+                       const std::vector<std::int32_t>* triangles) {
+  const auto nv = static_cast<hsize_t>(e.positions.size() / 3);
+  f.write(grp + "/eigenvectors", e.eigenvectors, {6, nv});
+  f.write(grp + "/positions", e.positions, {nv, 3});
+  if (triangles) f.write(grp + "/triangles", *triangles, {static_cast<hsize_t>(triangles->size() / 3), 3});
+  f.write(grp + "/selected", std::vector<std::int32_t>(e.selected.begin(), e.selected.end()), {3});
+  f.set_attr(grp, "step", e.step);
+}
+
+StudyMemberEigen read_eigen_group(const File& f, const std::string& grp) {
+  StudyMemberEigen e;
+  e.eigenvectors = f.read_double(grp + "/eigenvectors");
+  e.positions = f.read_double(grp + "/positions");
+  const auto sel = f.read_int32(grp + "/selected");
+  if (sel.size() != 3) throw DataError("h5-schema", f.path().string() + ": " + grp + "/selected must hold 3 indices");
+  std::copy(sel.begin(), sel.end(), e.selected.begin());
+  e.step = f.attr_int(grp, "step");
+  return e;
+}
+
 namespace {
 
 void write_vec(File& f, const std::string& path, const std::vector<double>& v) {
@@ -80,14 +122,7 @@ void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("write_study_member: " + what);
 }
 
-// Reads a 1-D float64 array of length n (DataError naming the object otherwise).
-std::vector<double> read_len(const File& f, const std::string& path, size_t n) {
-  std::vector<double> v = f.read_double(path);
-  if (v.size() != n)
-    throw DataError("h5-schema", f.path().string() + ": " + path + " has " + std::to_string(v.size()) +
-                                     " values, expected " + std::to_string(n) + " (one per step)");
-  return v;
-}
+constexpr const char* kOnePerStep = " (one per step)";
 
 }  // namespace
 
@@ -125,13 +160,7 @@ void write_study_member(File& f, const StudyMemberRecord& r) {
     const std::string grp = g;
     require(e.eigenvectors.size() % 6 == 0 && e.positions.size() * 2 == e.eigenvectors.size(),
             grp + ": eigenvectors must be 6 x nv and positions nv x 3");
-    items.push_back({e.step, 1, [&f, &e, grp] {
-                       const auto nv = static_cast<hsize_t>(e.positions.size() / 3);
-                       f.write(grp + "/eigenvectors", e.eigenvectors, {6, nv});
-                       f.write(grp + "/positions", e.positions, {nv, 3});
-                       f.write(grp + "/selected", std::vector<std::int32_t>(e.selected.begin(), e.selected.end()), {3});
-                       f.set_attr(grp, "step", e.step);
-                     }});
+    items.push_back({e.step, 1, [&f, &e, grp] { write_eigen_group(f, grp, e); }});
   }
   std::stable_sort(items.begin(), items.end(),
                    [](const Item& x, const Item& y) { return x.step != y.step ? x.step < y.step : x.order < y.order; });
@@ -148,9 +177,7 @@ void write_study_member(File& f, const StudyMemberRecord& r) {
     write_vec(f, g + "/corr_area", t.corr_area);
     write_vec(f, g + "/corr_rev", t.corr_rev);
     write_vec(f, g + "/corr_rev_area", t.corr_rev_area);
-    std::vector<std::int32_t> codes;
-    for (ComparisonStatus s : t.status) codes.push_back(static_cast<std::int32_t>(s));
-    f.write(g + "/status", codes, {static_cast<hsize_t>(ns)});
+    f.write(g + "/status", status_codes(t.status), {static_cast<hsize_t>(ns)});
     f.write(g + "/selection", t.selection, {static_cast<hsize_t>(ns), 3});
     write_vec(f, g + "/flipped_area_fraction", t.flipped_area_fraction);
     write_vec(f, g + "/degree", t.degree);
@@ -158,6 +185,11 @@ void write_study_member(File& f, const StudyMemberRecord& r) {
   f.write_string("/detail_json", study_member_detail_json(r.detail));
   f.set_attr("/", "a", r.a);
   f.set_attr("/", "b", r.b);
+  if (r.identity) {
+    f.set_attr("/", "run_hash", r.identity->analysis_hash);
+    f.set_attr("/", "member_run_hash", r.identity->member_run_hash);
+    f.set_attr("/", "reference_run_hash", r.identity->reference_run_hash);
+  }
 }
 
 StudyMemberRecord read_study_member(const File& f) {
@@ -167,10 +199,10 @@ StudyMemberRecord read_study_member(const File& f) {
   r.b = f.attr_double("/", "b");
   r.steps = f.read_int64("/steps");
   const size_t ns = r.steps.size();
-  r.frob = read_len(f, "/frob", ns);
-  r.frob_A = read_len(f, "/frob_A", ns);
-  r.norm_b = read_len(f, "/norm_b", ns);
-  r.gi = read_len(f, "/gi", ns);
+  r.frob = read_double_n(f, "/frob", ns, kOnePerStep);
+  r.frob_A = read_double_n(f, "/frob_A", ns, kOnePerStep);
+  r.norm_b = read_double_n(f, "/norm_b", ns, kOnePerStep);
+  r.gi = read_double_n(f, "/gi", ns, kOnePerStep);
   // Texture groups are the root's children other than the fixed names.
   for (const std::string& n : f.list("/")) {
     if (n == "render" || n == "steps" || n == "frob" || n == "frob_A" || n == "norm_b" || n == "gi" ||
@@ -179,22 +211,17 @@ StudyMemberRecord read_study_member(const File& f) {
     StudyMemberTexture t;
     t.name = n;
     const std::string g = "/" + n;
-    t.corr = read_len(f, g + "/corr", ns);
-    t.corr_area = read_len(f, g + "/corr_area", ns);
-    t.corr_rev = read_len(f, g + "/corr_rev", ns);
-    t.corr_rev_area = read_len(f, g + "/corr_rev_area", ns);
-    t.flipped_area_fraction = read_len(f, g + "/flipped_area_fraction", ns);
-    t.degree = read_len(f, g + "/degree", ns);
+    t.corr = read_double_n(f, g + "/corr", ns, kOnePerStep);
+    t.corr_area = read_double_n(f, g + "/corr_area", ns, kOnePerStep);
+    t.corr_rev = read_double_n(f, g + "/corr_rev", ns, kOnePerStep);
+    t.corr_rev_area = read_double_n(f, g + "/corr_rev_area", ns, kOnePerStep);
+    t.flipped_area_fraction = read_double_n(f, g + "/flipped_area_fraction", ns, kOnePerStep);
+    t.degree = read_double_n(f, g + "/degree", ns, kOnePerStep);
     const auto codes = f.read_int32(g + "/status");
     t.selection = f.read_int32(g + "/selection");
     if (codes.size() != ns || t.selection.size() != 3 * ns)
       throw DataError("h5-schema", file + ": " + g + "/status or /selection does not have one entry per step");
-    for (std::int32_t c : codes) {
-      if (c < 0 || c >= static_cast<std::int32_t>(kComparisonStatuses.size()))
-        throw DataError("h5-schema", file + ": " + g + "/status holds " + std::to_string(c) + ", not a status code (" +
-                                         status_codes_legend() + ")");
-      t.status.push_back(static_cast<ComparisonStatus>(c));
-    }
+    t.status = statuses_from_codes(f, g + "/status", codes);
     r.textures.push_back(std::move(t));
   }
   r.detail = parse_study_member_detail(f.read_string("/detail_json"), file + ": /detail_json");
@@ -216,15 +243,11 @@ StudyMemberRecord read_study_member(const File& f) {
        {std::pair{&r.eigen_smooth, "/render/eigen/smooth"}, {&r.eigen_folded, "/render/eigen/folded"}}) {
     const std::string grp = g;
     if (!f.exists(grp)) continue;
-    StudyMemberEigen e;
-    e.eigenvectors = f.read_double(grp + "/eigenvectors");
-    e.positions = f.read_double(grp + "/positions");
-    const auto sel = f.read_int32(grp + "/selected");
-    if (sel.size() != 3) throw DataError("h5-schema", file + ": " + grp + "/selected must hold 3 indices");
-    std::copy(sel.begin(), sel.end(), e.selected.begin());
-    e.step = f.attr_int(grp, "step");
-    *eig = std::move(e);
+    *eig = read_eigen_group(f, grp);
   }
+  if (f.has_attr("/", "run_hash"))
+    r.identity = StudyMemberIdentity{f.attr_string("/", "run_hash"), f.attr_string("/", "member_run_hash"),
+                                     f.attr_string("/", "reference_run_hash")};
   return r;
 }
 

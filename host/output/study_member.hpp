@@ -18,7 +18,8 @@
 //   /<texture>/corr, corr_area, corr_rev, corr_rev_area, flipped_area_fraction, degree float64 [ns]
 //   /<texture>/status int32 [ns] (ComparisonStatus codes), /<texture>/selection int32 [ns, 3]
 //   /detail_json           string: a JSON array, one object per (step, texture)
-//   attributes /@a, /@b (float64), /@complete = 1
+//   attributes /@a, /@b (float64), /@run_hash, /@member_run_hash, /@reference_run_hash (strings),
+//   /@complete = 1
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -63,6 +64,12 @@ ComparisonStatus status_from_name(std::string_view name);
 /// The `codes` attribute of the summary's status arrays: "0=OK 1=NODAL 2=EIGEN 3=GATE 4=CONSTANT 5=OTHER".
 std::string status_codes_legend();
 
+/// Statuses as the int32 codes the files store, and back: DataError naming the file and
+/// dataset `path` at a code that is no status.
+std::vector<std::int32_t> status_codes(const std::vector<ComparisonStatus>& s);
+std::vector<ComparisonStatus> statuses_from_codes(const File& f, const std::string& path,
+                                                  const std::vector<std::int32_t>& codes);
+
 /// One comparison's details (an object of /detail_json).
 struct StudyMemberDetail {
   std::int64_t step = 0;
@@ -102,6 +109,22 @@ struct StudyMemberEigen {
   bool operator==(const StudyMemberEigen&) const = default;
 };
 
+/// What a member analysis was built from (host/study/member_identity.hpp computes the hashes).
+struct StudyMemberIdentity {
+  std::string analysis_hash;       ///< root attribute run_hash
+  std::string member_run_hash;     ///< root attribute member_run_hash: the member result's run_hash
+  std::string reference_run_hash;  ///< root attribute reference_run_hash: the reference result's
+  bool operator==(const StudyMemberIdentity&) const = default;
+};
+
+/// The group `grp` ("/render/eigen/smooth" or ".../folded") of a member analysis or of the
+/// summary, in this order: eigenvectors [6 x nv], positions [nv x 3], triangles int32 [nf x 3]
+/// (only when `triangles` is given: the summary's), selected int32 [3], attribute step.
+void write_eigen_group(File& f, const std::string& grp, const StudyMemberEigen& e,
+                       const std::vector<std::int32_t>* triangles = nullptr);
+/// The group back (without its triangles); DataError naming the file when selected is not 3 indices.
+StudyMemberEigen read_eigen_group(const File& f, const std::string& grp);
+
 struct StudyMemberRecord {
   double a = 1, b = 1;
   std::vector<std::int64_t> steps;
@@ -110,6 +133,7 @@ struct StudyMemberRecord {
   std::vector<StudyMemberDetail> detail;     ///< step-major, then texture
   std::optional<StudyMemberSurface> render;  ///< at the last snapshot step
   std::optional<StudyMemberEigen> eigen_smooth, eigen_folded;
+  std::optional<StudyMemberIdentity> identity;  ///< absent when run_hash is not stored
   bool operator==(const StudyMemberRecord&) const = default;
 };
 

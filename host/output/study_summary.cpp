@@ -10,20 +10,29 @@
 namespace cf::h5 {
 namespace {
 
-std::vector<std::int32_t> codes_of(const std::vector<ComparisonStatus>& s) {
-  std::vector<std::int32_t> c;
-  c.reserve(s.size());
-  for (ComparisonStatus x : s) c.push_back(static_cast<std::int32_t>(x));
-  return c;
+// A root attribute holding a JSON object member name -> hash, in member order.
+std::string hashes_json(const std::vector<std::pair<std::string, std::string>>& hashes) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (const auto& [name, hash] : hashes) j[name] = hash;
+  return j.dump();
 }
 
-// A dataset of exactly n values (DataError naming the file and object otherwise).
-template <class T>
-std::vector<T> checked(const File& f, const std::string& path, std::vector<T> v, size_t n) {
-  if (v.size() != n)
-    throw DataError("h5-schema", f.path().string() + ": " + path + " has " + std::to_string(v.size()) +
-                                     " values, expected " + std::to_string(n));
-  return v;
+std::vector<std::pair<std::string, std::string>> read_hashes(const File& f, const std::string& attr) {
+  std::vector<std::pair<std::string, std::string>> out;
+  if (!f.has_attr("/", attr)) return out;
+  const std::string where = f.path().string() + ": attribute " + attr;
+  nlohmann::ordered_json j;
+  try {
+    j = nlohmann::ordered_json::parse(f.attr_string("/", attr));
+  } catch (const nlohmann::json::exception& e) {
+    throw DataError("h5-schema", where + " is not JSON (" + e.what() + ")");
+  }
+  if (!j.is_object()) throw DataError("h5-schema", where + " must be a JSON object");
+  for (const auto& [name, hash] : j.items()) {
+    if (!hash.is_string()) throw DataError("h5-schema", where + ": the value of '" + name + "' is not a string");
+    out.emplace_back(name, hash.get<std::string>());
+  }
+  return out;
 }
 
 }  // namespace
@@ -64,7 +73,7 @@ void write_study_summary(File& f, const StudySummaryRecord& r) {
     f.write("/corr_reverse/" + t.name + "/area", t.corr_reverse_area, dims);
     f.write("/map/" + t.name + "/flipped_area_fraction", t.flipped_area_fraction, dims);
     f.write("/map/" + t.name + "/degree", t.degree, dims);
-    f.write("/status/" + t.name, codes_of(t.status), dims);
+    f.write("/status/" + t.name, status_codes(t.status), dims);
     f.set_attr("/status/" + t.name, "codes", status_codes_legend());
     f.write("/selection/" + t.name, t.selection, {ns, na, nb, 3});
   }
@@ -87,15 +96,10 @@ void write_study_summary(File& f, const StudySummaryRecord& r) {
   for (auto [eig, g] :
        {std::pair{&r.eigen_smooth, "/render/eigen/smooth"}, {&r.eigen_folded, "/render/eigen/folded"}}) {
     if (!*eig) continue;
-    const StudyMemberEigen& e = **eig;
-    const std::string grp = g;
-    const auto nv = static_cast<hsize_t>(e.positions.size() / 3);
-    f.write(grp + "/eigenvectors", e.eigenvectors, {6, nv});
-    f.write(grp + "/positions", e.positions, {nv, 3});
-    f.write(grp + "/triangles", r.triangles, tri_dims);
-    f.write(grp + "/selected", std::vector<std::int32_t>(e.selected.begin(), e.selected.end()), {3});
-    f.set_attr(grp, "step", e.step);
+    write_eigen_group(f, g, **eig, &r.triangles);
   }
+  f.set_attr("/", "member_run_hashes", hashes_json(r.member_run_hashes));
+  f.set_attr("/", "member_analysis_hashes", hashes_json(r.member_analysis_hashes));
 }
 
 StudySummaryRecord read_study_summary(const File& f) {
@@ -113,11 +117,11 @@ StudySummaryRecord read_study_summary(const File& f) {
   r.grid_b = f.read_double("/grid/b");
   r.steps = f.read_int64("/steps");
   const size_t ns = r.steps.size(), cells = ns * r.grid_a.size() * r.grid_b.size();
-  r.t = checked(f, "/t", f.read_double("/t"), ns);
-  r.frob = checked(f, "/frob", f.read_double("/frob"), cells);
-  r.frob_A = checked(f, "/frob_A", f.read_double("/frob_A"), cells);
-  r.norm_b = checked(f, "/norm_b", f.read_double("/norm_b"), cells);
-  r.gi = checked(f, "/gi", f.read_double("/gi"), cells);
+  r.t = read_double_n(f, "/t", ns);
+  r.frob = read_double_n(f, "/frob", cells);
+  r.frob_A = read_double_n(f, "/frob_A", cells);
+  r.norm_b = read_double_n(f, "/norm_b", cells);
+  r.gi = read_double_n(f, "/gi", cells);
   // Textures in the order of the detail objects (the configuration's), as in the member files.
   const nlohmann::json members = [&] {
     try {
@@ -141,23 +145,15 @@ StudySummaryRecord read_study_summary(const File& f) {
   for (const std::string& n : names) {
     StudySummaryTexture t;
     t.name = n;
-    t.corr_plain = checked(f, "/corr/" + n + "/plain", f.read_double("/corr/" + n + "/plain"), cells);
-    t.corr_area = checked(f, "/corr/" + n + "/area", f.read_double("/corr/" + n + "/area"), cells);
-    t.corr_reverse_plain =
-        checked(f, "/corr_reverse/" + n + "/plain", f.read_double("/corr_reverse/" + n + "/plain"), cells);
-    t.corr_reverse_area =
-        checked(f, "/corr_reverse/" + n + "/area", f.read_double("/corr_reverse/" + n + "/area"), cells);
+    t.corr_plain = read_double_n(f, "/corr/" + n + "/plain", cells);
+    t.corr_area = read_double_n(f, "/corr/" + n + "/area", cells);
+    t.corr_reverse_plain = read_double_n(f, "/corr_reverse/" + n + "/plain", cells);
+    t.corr_reverse_area = read_double_n(f, "/corr_reverse/" + n + "/area", cells);
     const std::string m = "/map/" + n;
-    t.flipped_area_fraction =
-        checked(f, m + "/flipped_area_fraction", f.read_double(m + "/flipped_area_fraction"), cells);
-    t.degree = checked(f, m + "/degree", f.read_double(m + "/degree"), cells);
-    for (std::int32_t code : checked(f, "/status/" + n, f.read_int32("/status/" + n), cells)) {
-      if (code < 0 || code >= static_cast<std::int32_t>(kComparisonStatuses.size()))
-        throw DataError("h5-schema", file + ": /status/" + n + " holds " + std::to_string(code) +
-                                         ", not a status code (" + status_codes_legend() + ")");
-      t.status.push_back(static_cast<ComparisonStatus>(code));
-    }
-    t.selection = checked(f, "/selection/" + n, f.read_int32("/selection/" + n), 3 * cells);
+    t.flipped_area_fraction = read_double_n(f, m + "/flipped_area_fraction", cells);
+    t.degree = read_double_n(f, m + "/degree", cells);
+    t.status = statuses_from_codes(f, "/status/" + n, read_int32_n(f, "/status/" + n, cells));
+    t.selection = read_int32_n(f, "/selection/" + n, 3 * cells);
     r.textures.push_back(std::move(t));
   }
   r.render_step = f.attr_int("/render/members", "step");
@@ -177,15 +173,11 @@ StudySummaryRecord read_study_summary(const File& f) {
        {std::pair{&r.eigen_smooth, "/render/eigen/smooth"}, {&r.eigen_folded, "/render/eigen/folded"}}) {
     const std::string grp = g;
     if (!f.exists(grp)) continue;
-    StudyMemberEigen e;
-    e.eigenvectors = f.read_double(grp + "/eigenvectors");
-    e.positions = f.read_double(grp + "/positions");
-    const auto sel = checked(f, grp + "/selected", f.read_int32(grp + "/selected"), 3);
-    std::copy(sel.begin(), sel.end(), e.selected.begin());
-    e.step = f.attr_int(grp, "step");
+    *eig = read_eigen_group(f, grp);
     if (r.triangles.empty()) r.triangles = f.read_int32(grp + "/triangles");
-    *eig = std::move(e);
   }
+  r.member_run_hashes = read_hashes(f, "member_run_hashes");
+  r.member_analysis_hashes = read_hashes(f, "member_analysis_hashes");
   return r;
 }
 

@@ -17,6 +17,7 @@
 //                          {positions [nv,3], texture [nv], triangles int32 [nf,3]}, @a, @b
 //   /render/eigen/{smooth,folded}/{eigenvectors [6,nv], positions [nv,3], triangles int32 [nf,3],
 //                          selected int32 [3]}, @step
+//   /@member_run_hashes, /@member_analysis_hashes  strings, JSON objects {member name: run_hash}
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -66,6 +67,9 @@ struct StudySummaryRecord {
   std::vector<std::int32_t> triangles;                    ///< nf x 3, the reference surface's (shared by every surface)
   std::vector<StudySummaryMemberSurface> render_members;  ///< read back in name order
   std::optional<StudyMemberEigen> eigen_smooth, eigen_folded;
+  /// Member name -> run_hash of the member result / member analysis the summary was built from
+  /// (root attributes member_run_hashes, member_analysis_hashes; empty when not stored).
+  std::vector<std::pair<std::string, std::string>> member_run_hashes, member_analysis_hashes;
   bool operator==(const StudySummaryRecord&) const = default;
 };
 

@@ -23,12 +23,8 @@ h5::CheckpointState checkpoint_state(const Simulation& sim) {
 
 void write_checkpoint(const std::filesystem::path& path, const Simulation& sim) {
   auto f = h5::File::create(path);
-  write_checkpoint_group(f, sim);
-  f.commit();
-}
-
-void write_checkpoint_group(h5::File& f, const Simulation& sim) {
   h5::write_checkpoint_state(f, checkpoint_state(sim), sim.solver().x(), sim.solver().v());
+  f.commit();
 }
 
 void read_checkpoint(const std::filesystem::path& path, Simulation& sim) {

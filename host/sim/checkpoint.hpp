@@ -18,10 +18,9 @@ namespace cf {
 /// The state the /checkpoint group stores, taken from sim (x, v are sim.solver().x(), v()).
 h5::CheckpointState checkpoint_state(const Simulation& sim);
 
+/// A file holding the /checkpoint group alone (the run driver writes whole checkpoints with
+/// h5::write_checkpoint: the group, its snapshots, perturbation and run identity).
 void write_checkpoint(const std::filesystem::path& path, const Simulation& sim);
-/// The /checkpoint group alone, into an open file (the run driver adds its snapshots and
-/// perturbation to the same file before committing it).
-void write_checkpoint_group(h5::File& f, const Simulation& sim);
 
 /// Restores x, v, t, step into sim. Throws DataError naming the file when the checkpoint does
 /// not belong to this mesh (node/tet counts) or dt differs (a different config).

@@ -9,11 +9,9 @@
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <optional>
-#include <sstream>
 
 #include "host/analysis/convex_hull.hpp"
 #include "host/core/error.hpp"
@@ -126,102 +124,6 @@ std::string format_bytes(size64_t b) {
   return fmt::format("{} B", b);
 }
 
-MemoryLimit parse_memory_limit(const std::string& text, const std::string& what) {
-  MemoryLimit m;
-  m.source = what;
-  if (text == "off") return m;  // enforce = false
-  const auto bad = [&] {
-    throw UsageError(what + " '" + text + "': expected a size such as 512M, 8G, 1.5T or 4096 (bytes), or off");
-  };
-  if (text.empty()) bad();
-  std::size_t pos = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &pos);
-  } catch (const std::exception&) {
-    bad();
-  }
-  double mult = 1;
-  std::string suffix = text.substr(pos);
-  if (suffix.size() == 2 && (suffix[1] == 'B' || suffix[1] == 'b')) suffix.pop_back();  // "512MB" = "512M"
-  if (suffix.empty())
-    mult = 1;
-  else if (suffix == "K" || suffix == "k")
-    mult = 1024.0;
-  else if (suffix == "M" || suffix == "m")
-    mult = 1024.0 * 1024;
-  else if (suffix == "G" || suffix == "g")
-    mult = 1024.0 * 1024 * 1024;
-  else if (suffix == "T" || suffix == "t")
-    mult = 1024.0 * 1024 * 1024 * 1024;
-  else
-    bad();
-  if (!(std::isfinite(v) && v > 0) || v * mult > 9.0e18) bad();
-  m.bytes = static_cast<size64_t>(v * mult);
-  m.enforce = true;
-  return m;
-}
-
-size64_t read_mem_available(const std::string& meminfo_path) {
-  std::ifstream is(meminfo_path);
-  std::string line;
-  while (std::getline(is, line)) {
-    if (line.rfind("MemAvailable:", 0) != 0) continue;
-    std::istringstream ls(line.substr(13));
-    long long kb = -1;
-    std::string unit;
-    ls >> kb >> unit;
-    if (!ls.fail() && kb >= 0 && unit == "kB") return static_cast<size64_t>(kb) * 1024;
-    return 0;
-  }
-  return 0;
-}
-
-namespace {
-
-// Free room of this process's cgroup (v2: memory.max - memory.current), 0 when unlimited or
-// unknown. Containers and Slurm jobs limit memory this way while /proc/meminfo shows the host.
-size64_t cgroup_room() {
-  std::ifstream cg("/proc/self/cgroup");
-  std::string line, rel;
-  while (std::getline(cg, line))
-    if (line.rfind("0::", 0) == 0) rel = line.substr(3);
-  if (rel.empty()) return 0;
-  const std::string dir = "/sys/fs/cgroup" + (rel == "/" ? std::string() : rel);
-  std::ifstream mx(dir + "/memory.max"), cur(dir + "/memory.current");
-  std::string max_s;
-  long long used = -1;
-  if (!(mx >> max_s) || max_s == "max" || !(cur >> used) || used < 0) return 0;
-  long long lim = 0;
-  try {
-    lim = std::stoll(max_s);
-  } catch (const std::exception&) {
-    return 0;
-  }
-  return lim > used ? static_cast<size64_t>(lim - used) : 1;
-}
-
-}  // namespace
-
-MemoryLimit resolve_memory_limit(const std::string& option) {
-  if (!option.empty()) return parse_memory_limit(option, "--memory-limit");
-  if (const char* env = std::getenv("CORTEXFOLD_MEMORY_LIMIT"); env && *env)
-    return parse_memory_limit(env, "CORTEXFOLD_MEMORY_LIMIT");
-  MemoryLimit m;
-  const size64_t avail = read_mem_available();
-  const size64_t room = cgroup_room();
-  if (avail > 0) {
-    m.bytes = avail;
-    m.source = "MemAvailable in /proc/meminfo";
-  }
-  if (room > 0 && (m.bytes == 0 || room < m.bytes)) {
-    m.bytes = room;
-    m.source = "the cgroup's memory.max - memory.current";
-  }
-  m.enforce = m.bytes > 0;
-  return m;
-}
-
 std::string describe_run_memory(const RunMemoryEstimate& est, std::size_t num_snapshots, const MemoryLimit& limit) {
   return fmt::format("estimated memory {} (solver {}, mesh and setup {}, {} snapshots {}); {}",
                      format_bytes(est.total()), format_bytes(est.solver), format_bytes(est.host), num_snapshots,
@@ -306,9 +208,10 @@ void write_checkpoint_file(const fs::path& path, const Simulation& sim, const Ru
                            const std::vector<h5::SnapshotRecord>& snaps,
                            const std::map<long long, std::string>& failures, const RunIdentity& id) {
   auto f = h5::File::create(path);
-  h5::write_checkpoint(f, checkpoint_state(sim), sim.solver().x(), sim.solver().v(),
+  h5::CheckpointState state = checkpoint_state(sim);
+  state.identity = id.record();
+  h5::write_checkpoint(f, state, sim.solver().x(), sim.solver().v(),
                        perturbation_record(spec.perturb_a, spec.perturb_b), spec.steps, snaps);
-  write_run_identity(f, id);
   write_diagnostic_failures(f, failures);
   f.commit();
 }
@@ -317,7 +220,7 @@ void write_checkpoint_file(const fs::path& path, const Simulation& sim, const Ru
 // written by another run: its identity must equal this run's, key for key.
 bool checkpoint_belongs_to_run(const h5::File& f, const RunIdentity& id, const RunSpec& spec) {
   const fs::path& ckpt = f.path();
-  const std::optional<RunIdentity> stored = read_run_identity(f);
+  const std::optional<RunIdentity> stored = stored_run_identity(f);
   std::string why;
   if (!stored)
     why = "it records no run identity (written by an older cortexfold)";
@@ -472,8 +375,8 @@ RunSummary run_simulation(const RunSpec& spec) {
   header.config = {spec.config_toml, sim_config_to_json(sim.config())};
   header.perturbation = perturbation_record(spec.perturb_a, spec.perturb_b);
   header.total_steps = spec.steps;
+  header.identity = identity.record();
   h5::write_result(f, header, spec.mesh, spec.norm, surf, snaps);
-  write_run_identity(f, identity);
   write_diagnostic_failures(f, diag_failures);
   f.commit();
   std::error_code ec;

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "host/core/memory_limit.hpp"
 #include "host/mesh/normalize.hpp"
 #include "host/mesh/tet_mesh.hpp"
 #include "host/sim/sim_config.hpp"
@@ -76,21 +77,6 @@ struct RunMemoryEstimate {
 RunMemoryEstimate estimate_run_memory(index_t nodes, index_t tets, index_t surface_vertices, index_t surface_faces,
                                       std::size_t num_snapshots, bool snapshot_nodes);
 
-/// The memory a run may use. bytes <= 0 with enforce = false: no check ("off", or unknown).
-struct MemoryLimit {
-  size64_t bytes = 0;
-  bool enforce = false;
-  std::string source;  ///< where it came from, for messages ("MemAvailable in /proc/meminfo")
-};
-/// "off" (no check), or a size: a number of bytes with an optional binary suffix K, M, G, T
-/// (KiB ... TiB; "1.5G", "512M", "4096"). UsageError naming `what` otherwise.
-MemoryLimit parse_memory_limit(const std::string& text, const std::string& what);
-/// `option` when not empty, else $CORTEXFOLD_MEMORY_LIMIT when set, else the available
-/// memory: MemAvailable of /proc/meminfo, lowered to the free room of this process's cgroup
-/// (cgroup v2 memory.max - memory.current) when that is smaller. Unknown: not enforced.
-MemoryLimit resolve_memory_limit(const std::string& option);
-/// MemAvailable of a meminfo-format file in bytes; 0 when the file or the line is missing.
-size64_t read_mem_available(const std::string& meminfo_path = "/proc/meminfo");
 /// "1.23 GiB", "456 MiB", "789 KiB", "12 B".
 std::string format_bytes(size64_t bytes);
 /// One line: "estimated memory 1.2 GiB (solver ..., mesh and setup ..., N snapshots ...); limit ...".

@@ -86,6 +86,8 @@ RunIdentity RunIdentity::from_json(const std::string& json, const std::string& s
   return id;
 }
 
+h5::RunIdentityRecord RunIdentity::record() const { return {hash(), to_json()}; }
+
 const std::string* RunIdentity::find(const std::string& key) const {
   for (const auto& [k, v] : entries)
     if (k == key) return &v;
@@ -140,20 +142,13 @@ std::string describe_identity_difference(const RunIdentity& stored, const RunIde
   return fmt::format("{}", fmt::join(parts, ", "));
 }
 
-void write_run_identity(h5::File& f, const RunIdentity& id) {
-  f.set_attr("/", kRunHashAttr, id.hash());
-  f.set_attr("/", kRunIdentityAttr, id.to_json());
-}
-
-std::optional<RunIdentity> read_run_identity(const h5::File& f) {
-  if (!f.has_attr("/", kRunHashAttr)) return std::nullopt;
+std::optional<RunIdentity> stored_run_identity(const h5::File& f) {
+  const std::optional<h5::RunIdentityRecord> rec = h5::read_run_identity(f);
+  if (!rec) return std::nullopt;
   const std::string src = f.path().string();
-  if (!f.has_attr("/", kRunIdentityAttr))
-    throw DataError("h5-schema", src + ": has the attribute run_hash but not run_identity");
-  RunIdentity id = RunIdentity::from_json(f.attr_string("/", kRunIdentityAttr), src);
-  const std::string h = f.attr_string("/", kRunHashAttr);
-  if (id.hash() != h)
-    throw DataError("h5-schema", src + ": attribute run_hash " + h + " does not match its run_identity (hash " +
+  RunIdentity id = RunIdentity::from_json(rec->json, src);
+  if (id.hash() != rec->hash)
+    throw DataError("h5-schema", src + ": attribute run_hash " + rec->hash + " does not match its run_identity (hash " +
                                      id.hash() + "); the file was edited");
   return id;
 }

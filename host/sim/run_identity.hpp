@@ -1,7 +1,7 @@
 #pragma once
 // The identity of a growth run: every input that affects the bits of its result, as an ordered
-// list of key/value strings, and a hash of that list. Checkpoints and results carry both (root
-// attributes `run_hash` and `run_identity`, docs/hdf5-schema.md), so a resume can refuse the
+// list of key/value strings, and a hash of that list. Checkpoints and results carry both (as
+// h5::RunIdentityRecord, host/output/schema.hpp; docs/hdf5-schema.md §2.1), so a resume can refuse the
 // checkpoint of another run naming the keys that differ, and a study can tell whether a member
 // file on disk belongs to its current grid point and configuration.
 //
@@ -25,12 +25,10 @@
 #include <vector>
 
 #include "host/output/h5file.hpp"
+#include "host/output/schema.hpp"
 #include "host/sim/run.hpp"
 
 namespace cf {
-
-inline constexpr const char* kRunHashAttr = "run_hash";          ///< root attribute, 16 hex digits
-inline constexpr const char* kRunIdentityAttr = "run_identity";  ///< root attribute, JSON object
 
 struct RunIdentity {
   std::vector<std::pair<std::string, std::string>> entries;  ///< ordered key -> value
@@ -40,6 +38,8 @@ struct RunIdentity {
   std::string to_json() const;
   /// Parses to_json() output; DataError naming `source` when it is not such an object.
   static RunIdentity from_json(const std::string& json, const std::string& source);
+  /// What a file stores: {hash(), to_json()}.
+  h5::RunIdentityRecord record() const;
   /// The value of `key`, or nullptr.
   const std::string* find(const std::string& key) const;
 };
@@ -60,10 +60,9 @@ RunIdentity run_identity(const TetMesh& mesh, const Normalization& norm, const S
 std::string describe_identity_difference(const RunIdentity& stored, const RunIdentity& current,
                                          const std::string& stored_name, const std::string& current_name);
 
-/// Root attributes run_hash and run_identity on an open, writable file.
-void write_run_identity(h5::File& f, const RunIdentity& id);
-/// The stored identity, or nullopt when the file has no run_hash attribute (written before
-/// cortexfold recorded it). DataError when run_identity is malformed.
-std::optional<RunIdentity> read_run_identity(const h5::File& f);
+/// The identity file `f` stores (h5::read_run_identity), or nullopt when it stores none (written
+/// before cortexfold recorded it). DataError naming the file when run_identity is malformed or
+/// run_hash is not its hash (the file was edited).
+std::optional<RunIdentity> stored_run_identity(const h5::File& f);
 
 }  // namespace cf

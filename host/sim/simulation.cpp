@@ -251,13 +251,6 @@ void Simulation::step(int n) {
   }
 }
 
-void Simulation::run_until(real_t t_end) {
-  const real_t dt = solver_.dt();
-  if (!(t_end > time())) return;
-  const auto n = static_cast<std::int64_t>(std::ceil((t_end - time()) / dt - 1e-9));
-  for (std::int64_t i = 0; i < n; ++i) step(1);
-}
-
 MatX3r Simulation::node_positions() const {
   MatX3r X(solver_.num_nodes(), 3);
   const auto& x = solver_.x();

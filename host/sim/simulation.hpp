@@ -67,8 +67,6 @@ class Simulation {
   /// Advances n steps. Throws NumericalError naming the step, time, the node (input id) or
   /// element and what to change, on NaN/Inf, runaway speed, or inverted nodal volume.
   void step(int n);
-  /// Advances until t >= t_end (at least one step if t < t_end).
-  void run_until(real_t t_end);
 
   real_t time() const { return solver_.time(); }
   std::int64_t step_count() const { return solver_.step_count(); }

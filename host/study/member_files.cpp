@@ -11,7 +11,6 @@
 
 #include "host/core/error.hpp"
 #include "host/core/signals.hpp"
-#include "host/output/h5file.hpp"
 
 namespace cf {
 namespace fs = std::filesystem;
@@ -22,16 +21,6 @@ fs::path member_result_path(const fs::path& out_dir, const Member& m) {
 
 fs::path member_analysis_path(const fs::path& out_dir, const Member& m) {
   return out_dir / "members" / (m.name() + ".analysis.h5");
-}
-
-bool is_complete(const fs::path& p) {
-  if (!fs::exists(p)) return false;
-  try {
-    h5::File::open_read(p);
-    return true;
-  } catch (const Error&) {
-    return false;
-  }
 }
 
 void make_output_dirs(const fs::path& dir) {

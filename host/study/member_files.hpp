@@ -16,10 +16,6 @@ namespace cf {
 std::filesystem::path member_result_path(const std::filesystem::path& out_dir, const Member& m);
 std::filesystem::path member_analysis_path(const std::filesystem::path& out_dir, const Member& m);
 
-/// Whether a member file can be used as it is: it exists and is a complete cortexfold HDF5 file
-/// (committed; host/output/h5file.hpp). Every reuse of a member result or analysis asks here.
-bool is_complete(const std::filesystem::path& p);
-
 /// create_directories, with the failure (a path under a file, a read-only or full disk) as an
 /// IoError naming the folder.
 void make_output_dirs(const std::filesystem::path& dir);

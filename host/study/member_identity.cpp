@@ -3,10 +3,10 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
-#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "host/core/error.hpp"
+#include "host/output/schema.hpp"
 
 namespace cf {
 namespace fs = std::filesystem;
@@ -21,22 +21,21 @@ bool member_matches(const fs::path& file, const std::string& expected_hash, std:
   if (!fs::exists(file, ec)) return no("");
   try {
     const h5::File f = h5::File::open_read(file);
-    if (!f.has_attr("/", kRunHashAttr))
-      return no(file.string() + " records no run hash (written by an older cortexfold)");
-    const std::string h = f.attr_string("/", kRunHashAttr);
-    if (h == expected_hash) return true;
+    const std::optional<std::string> h = h5::read_run_hash(f);
+    if (!h) return no(file.string() + " records no run hash (written by an older cortexfold)");
+    if (*h == expected_hash) return true;
     std::string detail;
-    if (expected && f.has_attr("/", kRunIdentityAttr)) {
+    if (expected) {
       try {
-        detail = ": " + describe_identity_difference(
-                            RunIdentity::from_json(f.attr_string("/", kRunIdentityAttr), file.string()), *expected,
-                            "the file", "this study");
+        if (const auto stored = h5::read_run_identity(f))
+          detail = ": " + describe_identity_difference(RunIdentity::from_json(stored->json, file.string()), *expected,
+                                                       "the file", "this study");
       } catch (const DataError&) {
         detail.clear();
       }
     }
-    return no(fmt::format("{} belongs to another run (run hash {}, this study's {}){}", file.string(), h, expected_hash,
-                          detail));
+    return no(fmt::format("{} belongs to another run (run hash {}, this study's {}){}", file.string(), *h,
+                          expected_hash, detail));
   } catch (const Error& e) {
     return no(file.string() + " is not a complete result (" + e.what() + ")");
   }
@@ -69,26 +68,15 @@ std::string member_analysis_hash(const std::string& member_hash, const std::stri
   return id.hash();
 }
 
-void write_member_analysis_identity(h5::File& f, const std::string& analysis_hash, const std::string& member_hash,
-                                    const std::string& reference_hash) {
-  f.set_attr("/", kRunHashAttr, analysis_hash);
-  f.set_attr("/", "member_run_hash", member_hash);
-  f.set_attr("/", "reference_run_hash", reference_hash);
-}
-
-void write_summary_member_hashes(h5::File& summary, const std::vector<Member>& members,
-                                 const std::vector<fs::path>& results, const std::vector<fs::path>& analyses) {
-  nlohmann::ordered_json r = nlohmann::ordered_json::object(), a = nlohmann::ordered_json::object();
+void record_member_hashes(h5::StudySummaryRecord& summary, const std::vector<Member>& members,
+                          const std::vector<fs::path>& results, const std::vector<fs::path>& analyses) {
+  const auto hash_of = [](const fs::path& p) { return h5::read_run_hash(h5::File::open_read(p)).value_or(""); };
+  summary.member_run_hashes.clear();
+  summary.member_analysis_hashes.clear();
   for (size_t i = 0; i < members.size(); ++i) {
-    const auto hash_of = [](const fs::path& p) {
-      const h5::File f = h5::File::open_read(p);
-      return f.has_attr("/", kRunHashAttr) ? f.attr_string("/", kRunHashAttr) : std::string();
-    };
-    r[members[i].name()] = hash_of(results[i]);
-    a[members[i].name()] = hash_of(analyses[i]);
+    summary.member_run_hashes.emplace_back(members[i].name(), hash_of(results[i]));
+    summary.member_analysis_hashes.emplace_back(members[i].name(), hash_of(analyses[i]));
   }
-  summary.set_attr("/", "member_run_hashes", r.dump());
-  summary.set_attr("/", "member_analysis_hashes", a.dump());
 }
 
 }  // namespace cf

@@ -4,22 +4,23 @@
 // an analysis hash made of its member's and the reference's run hashes, the study's [analysis]
 // section and its render roles. A file whose hash differs (the config was edited, the file was
 // copied from another grid point or another study) is not reused: the member is recomputed.
-// The summary records the hashes it was built from (root attributes member_run_hashes and
-// member_analysis_hashes: JSON objects member name -> hash).
+// The summary records the hashes it was built from (h5::StudySummaryRecord::member_run_hashes,
+// member_analysis_hashes). The files store them through host/output (study_member.hpp,
+// study_summary.hpp, schema.hpp's run identity).
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "host/mesh/normalize.hpp"
 #include "host/mesh/tet_mesh.hpp"
-#include "host/output/h5file.hpp"
+#include "host/output/study_summary.hpp"
 #include "host/sim/run_identity.hpp"
 #include "host/sim/simulation.hpp"
 #include "host/study/grid.hpp"
 
 namespace cf {
 
-/// True when `file` is a complete cortexfold HDF5 file whose root attribute run_hash equals
+/// True when `file` is a complete cortexfold HDF5 file whose run hash (h5::read_run_hash) equals
 /// `expected_hash`. False when it is missing, incomplete, unreadable or of another run; then
 /// *why (when given) says which: empty when the file does not exist, else the reason (naming the
 /// differing identity keys when the file records them and `expected` is given).
@@ -44,25 +45,20 @@ std::string member_run_hash(const Prepared& p, const Member& m) {
 /// study's TOML text (canonical form) and whether it holds the renders.
 std::string member_analysis_hash(const std::string& member_hash, const std::string& reference_hash,
                                  const std::string& study_toml, bool member_render, bool reference_render);
-/// Root attributes of a member analysis: run_hash (the analysis hash), member_run_hash,
-/// reference_run_hash.
-void write_member_analysis_identity(h5::File& f, const std::string& analysis_hash, const std::string& member_hash,
-                                    const std::string& reference_hash);
-
-/// Root attributes member_run_hashes and member_analysis_hashes of the summary, read from the
-/// files it was built from.
-void write_summary_member_hashes(h5::File& summary, const std::vector<Member>& members,
-                                 const std::vector<std::filesystem::path>& results,
-                                 const std::vector<std::filesystem::path>& analyses);
+/// The summary's member_run_hashes and member_analysis_hashes: the run_hash of each member's
+/// result and analysis file ("" for a file without one), read from those files.
+void record_member_hashes(h5::StudySummaryRecord& summary, const std::vector<Member>& members,
+                          const std::vector<std::filesystem::path>& results,
+                          const std::vector<std::filesystem::path>& analyses);
 template <class ResultPath, class AnalysisPath>
-void write_summary_member_hashes(h5::File& summary, const std::vector<Member>& members, ResultPath result_of,
-                                 AnalysisPath analysis_of) {
+void record_member_hashes(h5::StudySummaryRecord& summary, const std::vector<Member>& members, ResultPath result_of,
+                          AnalysisPath analysis_of) {
   std::vector<std::filesystem::path> r, a;
   for (const Member& m : members) {
     r.push_back(result_of(m));
     a.push_back(analysis_of(m));
   }
-  write_summary_member_hashes(summary, members, r, a);
+  record_member_hashes(summary, members, r, a);
 }
 
 }  // namespace cf

@@ -69,7 +69,7 @@ fs::path run_study(const StudyConfig& cfg, const StudyOptions& opt) {
   }
   prog.finish();
   const h5::StudySummaryRecord rec = gather_summary(cfg, p, members, ref);
-  const fs::path summary = write_summary(cfg.out_dir / "summary.h5", rec, cfg, members);
+  const fs::path summary = write_summary(cfg.out_dir / "summary.h5", rec);
   if (!opt.quiet) spdlog::info("study: wrote {}", summary.string());
   report_failed_comparisons(rec, summary);
   if (opt.figures) make_figures(summary, cfg.out_dir / "figures", opt.quiet);

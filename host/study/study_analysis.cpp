@@ -184,10 +184,10 @@ void analyse_member_cached(const StudyConfig& cfg, const StudyPrepared& p, const
   const std::string ahash = member_analysis_hash(mhash, rhash, cfg.toml_text, render, reference_render);
   if (member_matches(out, ahash)) return;
   try {
-    const h5::StudyMemberRecord rec = analyse_member(cfg, p, m, ref, render, reference_render);
+    h5::StudyMemberRecord rec = analyse_member(cfg, p, m, ref, render, reference_render);
+    rec.identity = h5::StudyMemberIdentity{ahash, mhash, rhash};
     auto A = h5::File::create(out);
     h5::write_study_member(A, rec);
-    write_member_analysis_identity(A, ahash, mhash, rhash);
     A.commit();
   } catch (const DataError& e) {
     rethrow_naming(e, m);
@@ -258,16 +258,15 @@ h5::StudySummaryRecord gather_summary(const StudyConfig& cfg, const StudyPrepare
       members.begin());
   S.eigen_smooth = recs[r].eigen_smooth;
   S.eigen_folded = recs[r].eigen_folded;
+  record_member_hashes(
+      S, members, [&](const Member& m) { return member_result_path(cfg.out_dir, m); },
+      [&](const Member& m) { return member_analysis_path(cfg.out_dir, m); });
   return S;
 }
 
-fs::path write_summary(const fs::path& path, const h5::StudySummaryRecord& rec, const StudyConfig& cfg,
-                       const std::vector<Member>& members) {
+fs::path write_summary(const fs::path& path, const h5::StudySummaryRecord& rec) {
   auto S = h5::File::create(path);
   h5::write_study_summary(S, rec);
-  write_summary_member_hashes(
-      S, members, [&](const Member& m) { return member_result_path(cfg.out_dir, m); },
-      [&](const Member& m) { return member_analysis_path(cfg.out_dir, m); });
   S.commit();
   return path;
 }

@@ -33,14 +33,13 @@ h5::StudyMemberRecord analyse_member(const StudyConfig& cfg, const StudyPrepared
 /// already complete. A DataError names the member.
 void analyse_member_cached(const StudyConfig& cfg, const StudyPrepared& p, const Member& m, const Member& ref);
 
-/// The summary from every member's analysis file (each must be complete).
+/// The summary from every member's analysis file (each must be complete), with the run hashes
+/// of the member files it is built from (host/study/member_identity.hpp).
 h5::StudySummaryRecord gather_summary(const StudyConfig& cfg, const StudyPrepared& p,
                                       const std::vector<Member>& members, const Member& ref);
 
-/// The summary written atomically to `path`, with the run hashes of the member files it was
-/// built from (host/study/member_identity.hpp); returns it.
-std::filesystem::path write_summary(const std::filesystem::path& path, const h5::StudySummaryRecord& rec,
-                                    const StudyConfig& cfg, const std::vector<Member>& members);
+/// The summary written atomically to `path`; returns it.
+std::filesystem::path write_summary(const std::filesystem::path& path, const h5::StudySummaryRecord& rec);
 
 /// Comparisons without a correlation are statuses of the summary, not errors; but a study in
 /// which not one comparison gave a correlation (not even the reference with itself) has no

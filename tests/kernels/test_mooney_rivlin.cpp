@@ -15,6 +15,7 @@
 
 namespace cf {
 namespace {
+using test::fd_stress;
 using test::perturbed;
 using test::random_rotation;
 
@@ -23,18 +24,6 @@ using test::max_abs;
 using test::test_params;
 
 const MooneyRivlin kLaw{5.0, 0.1, 0.6};
-
-Mat3 fd_stress(const MooneyRivlin& law, const Mat3& F, real_t mu, real_t h) {
-  Mat3 P;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) {
-      Mat3 Fp = F, Fm = F;
-      Fp(r, c) += h;
-      Fm(r, c) -= h;
-      P(r, c) = (law.energy(Fp, mu) - law.energy(Fm, mu)) / (2 * h);
-    }
-  return P;
-}
 
 TEST(MooneyRivlin, StressIsEnergyGradientRegularBranch) {
   std::mt19937 rng(1);
@@ -56,21 +45,8 @@ TEST(MooneyRivlin, StressIsEnergyGradientRegularBranch) {
 }
 
 TEST(MooneyRivlin, StressIsEnergyGradientInvertedBranch) {
-  std::mt19937 rng(2);
-  std::uniform_real_distribution<double> S(0.3, 1.6), S1(-0.6, 0.09);
   int tested = 0;
-  for (int it = 0; it < 50; ++it) {
-    const Vec3 s(S1(rng), S(rng), S(rng));
-    if (std::abs(s(1) - s(2)) < 0.05 || std::abs(s(0)) < 1e-3) continue;
-    const Mat3 F = random_rotation(rng) * s.asDiagonal() * random_rotation(rng).transpose();
-    ASSERT_FALSE(nh_regular_branch(F, kLaw.eps));
-    bool inv = false;
-    const Mat3 P = kLaw.stress(F, 1.1, F.determinant(), &inv);
-    EXPECT_TRUE(inv);
-    const Mat3 Pfd = fd_stress(kLaw, F, 1.1, 1e-6);
-    EXPECT_LT((P - Pfd).norm(), 1e-6 * (1 + P.norm())) << "s = " << s.transpose();
-    ++tested;
-  }
+  test::expect_stress_is_energy_gradient_inverted_branch(kLaw, &tested);
   EXPECT_GT(tested, 30);
 }
 
@@ -85,16 +61,7 @@ TEST(MooneyRivlin, ZeroStressAtRestAndUnderRotation) {
   }
 }
 
-TEST(MooneyRivlin, BranchesAgreeAtTheSwitch) {
-  std::mt19937 rng(4);
-  const Mat3 U = random_rotation(rng), V = random_rotation(rng);
-  const Mat3 Fa = U * Vec3(0.1 * (1 + 1e-12), 0.8, 1.3).asDiagonal() * V.transpose();
-  const Mat3 Fb = U * Vec3(0.1 * (1 - 1e-12), 0.8, 1.3).asDiagonal() * V.transpose();
-  ASSERT_TRUE(nh_regular_branch(Fa, kLaw.eps));
-  ASSERT_FALSE(nh_regular_branch(Fb, kLaw.eps));
-  EXPECT_LT((kLaw.stress(Fa, 1.0, 0.9) - kLaw.stress(Fb, 1.0, 0.9)).norm(), 1e-7);
-  EXPECT_NEAR(kLaw.energy(Fa, 1.0), kLaw.energy(Fb, 1.0), 1e-10);
-}
+TEST(MooneyRivlin, BranchesAgreeAtTheSwitch) { test::expect_branches_agree_at_the_switch(kLaw); }
 
 TEST(MooneyRivlin, BetaZeroIsNeoHookean) {
   const MooneyRivlin mr{5.0, 0.1, 0.0};
@@ -139,59 +106,15 @@ SolverParams mr_params(double a) {
   return p;
 }
 
-// f = -dE/dx by central differences of elastic_energy() over every coordinate.
-void expect_law_forces_are_energy_gradient(GrowthSolver& s, const std::vector<real_t>& x, double tol) {
-  const std::vector<real_t> v0(x.size(), 0.0);
-  s.set_state(x, v0, s.time(), 0);
-  const std::vector<real_t> f = s.f();
-  const double h = 1e-6;
-  double err = 0;
-  for (size_t i = 0; i < x.size(); ++i) {
-    auto xp = x, xm = x;
-    xp[i] += h;
-    xm[i] -= h;
-    s.set_state(xp, v0, s.time(), 0);
-    const double Ep = s.elastic_energy();
-    s.set_state(xm, v0, s.time(), 0);
-    const double Em = s.elastic_energy();
-    err = std::max(err, std::abs(-(Ep - Em) / (2 * h) - f[i]));
-  }
-  EXPECT_GT(max_abs(f), 1e-3);  // a deformed state: the comparison is not 0 = 0
-  EXPECT_LT(err, tol * (1 + max_abs(f))) << "max |f| = " << max_abs(f);
-  s.set_state(x, v0, s.time(), 0);
-}
-
 TEST(MooneyRivlinSolver, ForcesAreMinusEnergyGradientBothBranches) {
-  auto m = make_box(2, 2, 1, 1.0, 1.0, 0.5);
-  for (size_t i = 0; i < m.depth.size(); ++i) m.depth[i] = 0.5 - m.x0[3 * i + 2];  // cortex at the top
-  auto p = mr_params(0.5);
-  p.growth.enabled = true;
-  p.growth.alpha0 = 0.4;
-  p.growth.alpha1 = 0.0;
-  p.growth.H0 = 0.25;
-  GrowthSolver s(m, p);
-  const auto x = perturbed(m.x0, 0.08, 12);
-  expect_law_forces_are_energy_gradient(s, x, 1e-7);
-  EXPECT_EQ(s.stats().degenerate, 0);
-  auto xi = x;
-  xi[0] += 0.75;
-  xi[1] += 0.75;
-  xi[2] += 0.75;  // node 0 past the cell's far corner: inverted
-  s.set_state(xi, std::vector<real_t>(xi.size(), 0.0), 0, 0);
-  EXPECT_GT(s.stats().inverted, 0);
-  expect_law_forces_are_energy_gradient(s, xi, 1e-7);
+  // deformed states: the comparisons are not 0 = 0
+  for (double max_f : test::expect_box_forces_are_energy_gradient_both_branches(mr_params(0.5))) EXPECT_GT(max_f, 1e-3);
 }
 
 TEST(MooneyRivlinSolver, RigidMotionGivesZeroForce) {
   auto m = make_box(3, 3, 2, 1.0, 1.0, 0.6);
   GrowthSolver s(m, mr_params(0.3));
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Vec3(1, 2, -0.5).normalized()).toRotationMatrix();
-  const Vec3 tr(0.3, -1.2, 2.0);
-  std::vector<real_t> x(m.x0.size());
-  for (size_t i = 0; i < x.size() / 3; ++i) {
-    const Vec3 y = R * Vec3(m.x0[3 * i], m.x0[3 * i + 1], m.x0[3 * i + 2]) + tr;
-    for (int d = 0; d < 3; ++d) x[3 * i + d] = y(d);
-  }
+  std::vector<real_t> x = test::rigidly_moved(m.x0);
   s.set_state(x, std::vector<real_t>(x.size(), 0.0), 0, 0);
   EXPECT_LT(max_abs(s.f()), 1e-13);
   EXPECT_NEAR(s.elastic_energy(), 0.0, 1e-13);

@@ -12,19 +12,8 @@
 
 namespace cf {
 namespace {
+using test::fd_stress;
 using test::random_rotation;
-
-Mat3 fd_stress(const NeoHookean& law, const Mat3& F, real_t mu, real_t h) {
-  Mat3 P;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) {
-      Mat3 Fp = F, Fm = F;
-      Fp(r, c) += h;
-      Fm(r, c) -= h;
-      P(r, c) = (law.energy(Fp, mu) - law.energy(Fm, mu)) / (2 * h);
-    }
-  return P;
-}
 
 TEST(NeoHookean, StressIsEnergyGradientRegularBranch) {
   const NeoHookean law{5.0, 0.1};
@@ -45,21 +34,8 @@ TEST(NeoHookean, StressIsEnergyGradientRegularBranch) {
 }
 
 TEST(NeoHookean, StressIsEnergyGradientInvertedBranch) {
-  const NeoHookean law{5.0, 0.1};
-  std::mt19937 rng(2);
-  std::uniform_real_distribution<double> S(0.3, 1.6), S1(-0.6, 0.09);
-  for (int it = 0; it < 50; ++it) {
-    // F = U diag(s1, s2, s3) V^T with s1 < eps (possibly negative: inverted), distinct values
-    const Vec3 s(S1(rng), S(rng), S(rng));
-    if (std::abs(s(1) - s(2)) < 0.05 || std::abs(s(0)) < 1e-3) continue;
-    const Mat3 F = random_rotation(rng) * s.asDiagonal() * random_rotation(rng).transpose();
-    ASSERT_FALSE(nh_regular_branch(F, law.eps));
-    bool inv = false;
-    const Mat3 P = law.stress(F, 1.1, F.determinant(), &inv);
-    EXPECT_TRUE(inv);
-    const Mat3 Pfd = fd_stress(law, F, 1.1, 1e-6);
-    EXPECT_LT((P - Pfd).norm(), 1e-6 * (1 + P.norm())) << "s = " << s.transpose();
-  }
+  int tested = 0;
+  test::expect_stress_is_energy_gradient_inverted_branch(NeoHookean{5.0, 0.1}, &tested);
 }
 
 TEST(NeoHookean, ZeroStressAtRestAndUnderRotation) {
@@ -73,17 +49,7 @@ TEST(NeoHookean, ZeroStressAtRestAndUnderRotation) {
   }
 }
 
-TEST(NeoHookean, BranchesAgreeAtTheSwitch) {
-  const NeoHookean law{5.0, 0.1};
-  std::mt19937 rng(4);
-  const Mat3 U = random_rotation(rng), V = random_rotation(rng);
-  const Mat3 Fa = U * Vec3(0.1 * (1 + 1e-12), 0.8, 1.3).asDiagonal() * V.transpose();
-  const Mat3 Fb = U * Vec3(0.1 * (1 - 1e-12), 0.8, 1.3).asDiagonal() * V.transpose();
-  ASSERT_TRUE(nh_regular_branch(Fa, law.eps));
-  ASSERT_FALSE(nh_regular_branch(Fb, law.eps));
-  EXPECT_LT((law.stress(Fa, 1.0, 0.9) - law.stress(Fb, 1.0, 0.9)).norm(), 1e-7);
-  EXPECT_NEAR(law.energy(Fa, 1.0), law.energy(Fb, 1.0), 1e-10);
-}
+TEST(NeoHookean, BranchesAgreeAtTheSwitch) { test::expect_branches_agree_at_the_switch(NeoHookean{5.0, 0.1}); }
 
 TEST(NeoHookean, SignedSvdHasRotationsAndNegativeSmallestForInverted) {
   std::mt19937 rng(5);

@@ -14,6 +14,7 @@
 namespace cf {
 namespace {
 
+using test::expect_forces_are_energy_gradient;
 using test::make_box;
 using test::max_abs;
 using test::perturbed;
@@ -31,27 +32,6 @@ double total_volume(const GrowthSolver& s, const SolverMesh& m) {
     V += (X[1] - X[0]).dot((X[2] - X[0]).cross(X[3] - X[0])) / 6.0;
   }
   return V;
-}
-
-// f = -dE/dx by central differences of elastic_energy() over every coordinate.
-void expect_forces_are_energy_gradient(GrowthSolver& s, const std::vector<real_t>& x, double tol) {
-  const std::vector<real_t> v0(x.size(), 0.0);
-  s.set_state(x, v0, s.time(), 0);
-  const std::vector<real_t> f = s.f();
-  const double h = 1e-6;
-  double err = 0;
-  for (size_t i = 0; i < x.size(); ++i) {
-    auto xp = x, xm = x;
-    xp[i] += h;
-    xm[i] -= h;
-    s.set_state(xp, v0, s.time(), 0);
-    const double Ep = s.elastic_energy();
-    s.set_state(xm, v0, s.time(), 0);
-    const double Em = s.elastic_energy();
-    err = std::max(err, std::abs(-(Ep - Em) / (2 * h) - f[i]));
-  }
-  EXPECT_LT(err, tol * (1 + max_abs(f))) << "max |f| = " << max_abs(f);
-  s.set_state(x, v0, s.time(), 0);
 }
 
 TEST(Solver, ZeroForceAtRestWithoutGrowth) {
@@ -85,36 +65,13 @@ TEST(Solver, ForcesAreMinusEnergyGradientSingleTet) {
 }
 
 TEST(Solver, ForcesAreMinusEnergyGradientBoxBothBranches) {
-  auto m = make_box(2, 2, 1, 1.0, 1.0, 0.5);
-  for (size_t i = 0; i < m.depth.size(); ++i) m.depth[i] = 0.5 - m.x0[3 * i + 2];  // cortex at the top
-  auto p = test_params(0.5);
-  p.growth.enabled = true;
-  p.growth.alpha0 = 0.4;
-  p.growth.alpha1 = 0.0;
-  p.growth.H0 = 0.25;
-  GrowthSolver s(m, p);
-  const auto x = perturbed(m.x0, 0.08, 12);
-  expect_forces_are_energy_gradient(s, x, 1e-7);
-  EXPECT_EQ(s.stats().degenerate, 0);
-  auto xi = x;
-  xi[0] += 0.75;
-  xi[1] += 0.75;
-  xi[2] += 0.75;  // node 0 past the cell's far corner: inverted
-  s.set_state(xi, std::vector<real_t>(xi.size(), 0.0), 0, 0);
-  EXPECT_GT(s.stats().inverted, 0);
-  expect_forces_are_energy_gradient(s, xi, 1e-7);
+  test::expect_box_forces_are_energy_gradient_both_branches(test_params(0.5));
 }
 
 TEST(Solver, RigidMotionGivesZeroForce) {
   auto m = make_box(3, 3, 2, 1.0, 1.0, 0.6);
   GrowthSolver s(m, test_params(0.3));
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Vec3(1, 2, -0.5).normalized()).toRotationMatrix();
-  const Vec3 tr(0.3, -1.2, 2.0);
-  std::vector<real_t> x(m.x0.size());
-  for (size_t i = 0; i < x.size() / 3; ++i) {
-    const Vec3 y = R * Vec3(m.x0[3 * i], m.x0[3 * i + 1], m.x0[3 * i + 2]) + tr;
-    for (int d = 0; d < 3; ++d) x[3 * i + d] = y(d);
-  }
+  const std::vector<real_t> x = test::rigidly_moved(m.x0);
   s.set_state(x, std::vector<real_t>(x.size(), 0.0), 0, 0);
   EXPECT_LT(max_abs(s.f()), 1e-13);
   EXPECT_NEAR(s.elastic_energy(), 0.0, 1e-13);

@@ -138,3 +138,25 @@ TEST(H5Checkpoint, NotACheckpointAndWrongShapesAreRefusedNamingTheFile) {
         << e.what();
   }
 }
+
+TEST(H5Checkpoint, RunIdentityIsWrittenByTheWholeFileOnly) {
+  const fs::path dir = cf::test::scratch_dir("checkpoint_identity");
+  h5::CheckpointState s = state();
+  s.identity = h5::RunIdentityRecord{"fedcba9876543210", R"({"run.steps":"1500"})"};
+  {
+    File f = File::create(dir / "c.ckpt.h5");
+    h5::write_checkpoint(f, s, awkward(9, 0), awkward(9, 1), h5::PerturbationRecord{}, 1500, {snap(0)});
+    f.commit();
+  }
+  const File f = File::open_read(dir / "c.ckpt.h5");
+  EXPECT_EQ(h5::read_checkpoint(f).state.identity, s.identity);
+  EXPECT_EQ(h5::read_checkpoint_state(f).state.identity, s.identity);
+  EXPECT_EQ(f.attr_string("/", "run_hash"), "fedcba9876543210");
+  EXPECT_FALSE(f.has_attr("/checkpoint", "run_hash"));
+  {
+    File g = File::create(dir / "bare.h5");
+    h5::write_checkpoint_state(g, s, awkward(9, 0), awkward(9, 1));
+    g.commit();
+  }
+  EXPECT_FALSE(h5::read_checkpoint_state(File::open_read(dir / "bare.h5")).state.identity.has_value());
+}

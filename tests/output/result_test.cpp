@@ -177,3 +177,22 @@ TEST(H5Result, FileWithoutPerturbationIsRefusedNamingIt) {
     EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos) << e.what();
   }
 }
+
+TEST(H5Result, RunIdentityRoundTripsAndIsAbsentWhenNotGiven) {
+  const fs::path p = cf::test::scratch_dir("result_identity") / "r.h5";
+  const OneTet t;
+  h5::ResultHeader h = header();
+  h.identity = h5::RunIdentityRecord{"0123456789abcdef", R"({"run.steps":"200"})"};
+  {
+    File f = File::create(p);
+    h5::write_result(f, h, t.mesh, t.norm, t.surface, {snapshot(0, false)});
+    f.commit();
+  }
+  const File f = File::open_read(p);
+  EXPECT_EQ(h5::read_result(f).header.identity, h.identity);
+  EXPECT_EQ(f.attr_string("/", "run_hash"), "0123456789abcdef");
+  EXPECT_EQ(f.attr_string("/", "run_identity"), R"({"run.steps":"200"})");
+  const File plain = File::open_read(write_sample("result_no_identity"));
+  EXPECT_FALSE(h5::read_result(plain).header.identity.has_value());
+  EXPECT_FALSE(plain.has_attr("/", "run_hash"));
+}

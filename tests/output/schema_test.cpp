@@ -346,3 +346,71 @@ TEST(H5Schema, RealBrainMeshGroupRoundTrips) {
     ASSERT_EQ(snap.surface_positions.row(static_cast<Eigen::Index>(k)), back.mesh.nodes.row(ss.surf_to_node[k].v)) << k;
   }
 }
+
+TEST(H5Schema, RunIdentityRoundTripsAsTwoRootAttributes) {
+  const fs::path dir = cf::test::scratch_dir("schema_run_identity");
+  const h5::RunIdentityRecord id{"00c0ffee12345678", R"({"code.version":"1.0","run.steps":"10"})"};
+  {
+    File f = File::create(dir / "id.h5");
+    h5::write_run_identity(f, id);
+    f.commit();
+  }
+  const File f = File::open_read(dir / "id.h5");
+  EXPECT_EQ(h5::read_run_identity(f), id);
+  EXPECT_EQ(h5::read_run_hash(f), id.hash);
+  EXPECT_EQ(f.attr_string("/", "run_hash"), id.hash);
+  EXPECT_EQ(f.attr_string("/", "run_identity"), id.json);
+  {
+    File g = File::create(dir / "none.h5");
+    g.commit();
+  }
+  EXPECT_FALSE(h5::read_run_identity(File::open_read(dir / "none.h5")).has_value());
+  EXPECT_FALSE(h5::read_run_hash(File::open_read(dir / "none.h5")).has_value());
+}
+
+TEST(H5Schema, RunHashWithoutRunIdentityIsRefusedNamingTheFile) {
+  const fs::path p = cf::test::scratch_dir("schema_run_hash_only") / "half.h5";
+  {
+    File f = File::create(p);
+    f.set_attr("/", "run_hash", std::string("00c0ffee12345678"));
+    f.commit();
+  }
+  const File f = File::open_read(p);
+  EXPECT_EQ(h5::read_run_hash(f), "00c0ffee12345678");
+  try {
+    h5::read_run_identity(f);
+    FAIL() << "no DataError";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find(p.string() + ": has the attribute run_hash but not run_identity"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(H5Schema, CountedReadsNameTheDatasetAndBothCounts) {
+  const fs::path p = cf::test::scratch_dir("schema_counted") / "c.h5";
+  {
+    File f = File::create(p);
+    f.write("/d", std::vector<double>{1.5, -0.0, 3.0}, {3});
+    f.write("/i", std::vector<std::int32_t>{4, 5, 6, 7, 8, 9}, {2, 3});
+    f.commit();
+  }
+  const File f = File::open_read(p);
+  EXPECT_EQ(h5::read_double_n(f, "/d", 3), (std::vector<double>{1.5, -0.0, 3.0}));
+  EXPECT_EQ(h5::read_int32_n(f, "/i", 6), (std::vector<std::int32_t>{4, 5, 6, 7, 8, 9}));
+  try {
+    h5::read_double_n(f, "/d", 4, " (one per step)");
+    FAIL() << "no DataError";
+  } catch (const DataError& e) {
+    EXPECT_EQ(e.kind(), "h5-schema");
+    EXPECT_NE(std::string(e.what()).find(p.string() + ": /d has 3 values, expected 4 (one per step)"),
+              std::string::npos)
+        << e.what();
+  }
+  try {
+    h5::read_int32_n(f, "/i", 3);
+    FAIL() << "no DataError";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find(": /i has 6 values, expected 3"), std::string::npos) << e.what();
+  }
+}

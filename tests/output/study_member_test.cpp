@@ -205,3 +205,16 @@ TEST(StudyMember, ReaderRefusesAShortArrayNamingIt) {
     EXPECT_NE(std::string(e.what()).find("/gi has 1 values, expected 3"), std::string::npos) << e.what();
   }
 }
+
+TEST(StudyMember, IdentityRoundTripsAsThreeRootAttributes) {
+  const auto dir = cf::test::scratch_dir("study_member_identity");
+  StudyMemberRecord r = sample_member();
+  EXPECT_FALSE(read_study_member(File::open_read(write(dir / "plain.analysis.h5", r))).identity.has_value());
+  r.identity = StudyMemberIdentity{"aaaabbbbccccdddd", "1111222233334444", "5555666677778888"};
+  const auto f = File::open_read(write(dir / "m.analysis.h5", r));
+  EXPECT_EQ(read_study_member(f), r);
+  EXPECT_EQ(f.attr_string("/", "run_hash"), "aaaabbbbccccdddd");
+  EXPECT_EQ(f.attr_string("/", "member_run_hash"), "1111222233334444");
+  EXPECT_EQ(f.attr_string("/", "reference_run_hash"), "5555666677778888");
+  EXPECT_EQ(read_run_hash(f), "aaaabbbbccccdddd");
+}

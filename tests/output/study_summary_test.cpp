@@ -152,3 +152,33 @@ TEST(StudySummary, ReaderRefusesAWrongSizedGridNamingIt) {
     EXPECT_NE(w.find("/corr/A1/area has 5 values, expected 12"), std::string::npos) << w;
   }
 }
+
+TEST(StudySummary, MemberHashesRoundTripInMemberOrderAsJsonObjects) {
+  const auto dir = cf::test::scratch_dir("study_summary_hashes");
+  StudySummaryRecord r = sample_summary();
+  r.member_run_hashes = {{"a1.1000_b0.9000", "00000000000000ff"}, {"a1.0000_b0.9000", "0000000000000001"}};
+  r.member_analysis_hashes = {{"a1.1000_b0.9000", "00000000000000ee"}, {"a1.0000_b0.9000", ""}};
+  const auto p = write(dir / "summary.h5", r);
+  {
+    const auto f = File::open_read(p);
+    EXPECT_EQ(read_study_summary(f), r);
+    EXPECT_EQ(f.attr_string("/", "member_run_hashes"),
+              R"({"a1.1000_b0.9000":"00000000000000ff","a1.0000_b0.9000":"0000000000000001"})");
+    EXPECT_EQ(f.attr_string("/", "member_analysis_hashes"),
+              R"({"a1.1000_b0.9000":"00000000000000ee","a1.0000_b0.9000":""})");
+  }
+  {
+    auto f = File::open_update(p);
+    f.set_attr("/", "member_run_hashes", std::string(R"({"a1.1000_b0.9000":7})"));
+    f.commit();
+  }
+  try {
+    read_study_summary(File::open_read(p));
+    ADD_FAILURE() << "accepted a hash that is not a string";
+  } catch (const DataError& e) {
+    const std::string w = e.what();
+    EXPECT_NE(w.find("summary.h5: attribute member_run_hashes: the value of 'a1.1000_b0.9000' is not a string"),
+              std::string::npos)
+        << w;
+  }
+}

@@ -90,19 +90,19 @@ TEST(RunIdentity, JsonRoundTripAndStoredInFiles) {
   const auto dir = test::scratch_dir("run_identity");
   {
     auto f = h5::File::create(dir / "id.h5");
-    write_run_identity(f, a);
+    h5::write_run_identity(f, a.record());
     f.commit();
   }
   const auto f = h5::File::open_read(dir / "id.h5");
-  const auto back = read_run_identity(f);
+  const auto back = stored_run_identity(f);
   ASSERT_TRUE(back.has_value());
   EXPECT_EQ(back->hash(), a.hash());
-  EXPECT_EQ(f.attr_string("/", kRunHashAttr), a.hash());
+  EXPECT_EQ(f.attr_string("/", "run_hash"), a.hash());
   {
     auto g = h5::File::create(dir / "none.h5");
     g.commit();
   }
-  EXPECT_FALSE(read_run_identity(h5::File::open_read(dir / "none.h5")).has_value());
+  EXPECT_FALSE(stored_run_identity(h5::File::open_read(dir / "none.h5")).has_value());
 }
 
 TEST(RunLength, StepsFromTimeNeverOverflow) {

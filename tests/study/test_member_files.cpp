@@ -29,25 +29,6 @@ TEST(MemberFiles, PathsFollowTheMemberName) {
   EXPECT_EQ(member_analysis_path("out", m), fs::path("out/members/a0.9000_b1.1000.analysis.h5"));
 }
 
-TEST(MemberFiles, CompleteMeansACommittedHdf5File) {
-  const auto dir = cf::test::scratch_dir("member_files_complete");
-  EXPECT_FALSE(is_complete(dir / "absent.h5"));
-  touch(dir / "garbage.h5");
-  EXPECT_FALSE(is_complete(dir / "garbage.h5"));
-  {
-    auto f = h5::File::create(dir / "done.h5");
-    f.write("/x", std::vector<double>{1}, {1});
-    f.commit();
-  }
-  EXPECT_TRUE(is_complete(dir / "done.h5"));
-  {
-    auto f = h5::File::open_update(dir / "done.h5");
-    f.set_attr("/", "complete", std::int64_t{0});
-    f.commit();  // commit sets complete = 1 again: a committed file is always complete
-  }
-  EXPECT_TRUE(is_complete(dir / "done.h5"));
-}
-
 TEST(MemberFiles, StaleTemporariesOfDeadWritersAreRemovedOnly) {
   const auto dir = cf::test::scratch_dir("member_files_stale");
   const pid_t child = ::fork();
