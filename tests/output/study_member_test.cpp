@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "host/core/error.hpp"
+#include "host/output/schema.hpp"
 #include "testutil.hpp"
 
 using namespace cf;
