@@ -7,8 +7,9 @@
 #   tidy     clang-tidy's naming rules (.clang-tidy) on the sources the submission changed
 #            (scripts/check-tidy.sh; needs the release build's compile_commands.json);
 #   asan     AddressSanitizer + UndefinedBehaviorSanitizer build (preset asan: GCC, -O1, no
-#            benchmarks) and every fast-label test under it but four open findings listed in
-#            the asan test preset's description (CMakePresets.json). The slow label (long
+#            benchmarks) and every fast-label test under it except cli.study_mpi (Open MPI's
+#            dlclose'd components defeat LeakSanitizer: the asan test preset's description in
+#            CMakePresets.json; cli.asan_scope fails if the preset drops any other test). The slow label (long
 #            simulations, real-brain meshes, the Slurm cluster test) is left to the release
 #            stage: at the sanitizers' 2-4x slowdown it alone would exceed the CI budget, and
 #            it runs the same code paths as the fast tests, only on larger inputs;
