@@ -1,13 +1,17 @@
 // `cortexfold export RESULT.h5 -o DIR [--format gifti,vtu,off,stl,xdmf] [--step N,.. | --t T,..]
-//  [--units input|normalised] [--stem NAME] [--quiet]`
+//  [--units input|normalised] [--hemisphere lh|rh|both|STRUCTURE] [--stem NAME] [--quiet]`
 // Writes the snapshots of a simulation result (simulate, analyze, a study's members/<name>.h5)
 // as files other tools open (host/io/export.hpp, docs/export.md): every snapshot unless
 // --step/--t choose some, named <stem>_step<N>.<ext>. Positions in the input file's units and
 // frame (x = c + s R x', the /mesh/normalization record) unless --units normalised. Textures
 // per vertex: displacement_magnitude (|x - x at the first snapshot|, length) and, where
 // `cortexfold analyze` has run, A1 (radians), A1_curv and A2 (1/length), <texture>_smoothed;
-// VTU also has the vector displacement. xdmf writes <stem>.xdmf, the XDMF view of the result
-// file (its datasets referenced, nothing copied; normalised units).
+// VTU also has the vector displacement. GIFTI: AnatomicalStructurePrimary from --hemisphere
+// (default both: Cortex, the whole cortex the model simulates), AnatomicalStructureSecondary
+// Pial, intents NIFTI_INTENT_SHAPE for the curvature-like textures (A1, A1_curv, A2, smoothed)
+// and NIFTI_INTENT_NONE for displacement_magnitude, and where the analysis stored a sphere map
+// <stem>_step<N>.sphere.surf.gii (GeometricType Spherical, the unit sphere). xdmf writes <stem>.xdmf, the XDMF view of
+// the result file (its datasets referenced, nothing copied; normalised units).
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -31,7 +35,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct ExportArgs {
-  std::string file, out, formats = "gifti,vtu", units = "input", stem;
+  std::string file, out, formats = "gifti,vtu", units = "input", stem, hemisphere = "both";
   std::vector<long long> steps;
   std::vector<double> times;
   bool quiet = false;
@@ -93,6 +97,8 @@ void run_export(const ExportArgs& a) {
   if (a.units != "input" && a.units != "normalised" && a.units != "normalized")
     throw UsageError("--units '" + a.units + "': give input (the input file's units and frame) or normalised");
   const bool input_units = a.units == "input";
+  ExportGifti gifti;
+  gifti.structure = gifti_structure_name(a.hemisphere);  // UsageError listing the names
   const fs::path dir = a.out;
   {
     std::error_code ec;
@@ -108,10 +114,15 @@ void run_export(const ExportArgs& a) {
 
   const bool want_vtu = std::find(formats.begin(), formats.end(), ExportFormat::Vtu) != formats.end();
   const bool want_xdmf = std::find(formats.begin(), formats.end(), ExportFormat::Xdmf) != formats.end();
+  // A sphere map is exported where the analysis of the step stored one (with the right length,
+  // checked when it is read).
+  const auto has_sphere = [&](std::int64_t s) {
+    return h5::has_snapshot_analysis(f, s) && f.exists(h5::snapshot_analysis_group(s) + "/sphere/coords");
+  };
   std::vector<CommandPath> outputs;
   for (std::int64_t s : steps)
     for (ExportFormat fm : formats)
-      for (const fs::path& p : export_files(dir, stem, s, fm, true)) outputs.push_back({p, "--out", ""});
+      for (const fs::path& p : export_files(dir, stem, s, fm, true, has_sphere(s))) outputs.push_back({p, "--out", ""});
   const fs::path pvd = dir / (stem + ".pvd"), xdmf = dir / (stem + ".xdmf");
   if (want_vtu) outputs.push_back({pvd, "--out", ""});
   if (want_xdmf) outputs.push_back({xdmf, "--out", ""});
@@ -146,10 +157,12 @@ void run_export(const ExportArgs& a) {
     fr.t = snap.t;
     fr.surface.V = to_output(snap.surface_positions);
     fr.surface.F = surf.triangles_local;
+    fr.gifti = gifti;
     const MatX3r d = fr.surface.V - x0;
     SurfaceTexture mag{"displacement_magnitude", std::vector<double>(static_cast<std::size_t>(d.rows()))};
     for (Eigen::Index i = 0; i < d.rows(); ++i) mag.values[static_cast<std::size_t>(i)] = d.row(i).norm();
     fr.textures.push_back(std::move(mag));
+    fr.intents.push_back(GiftiIntent::None);
     fr.vectors.emplace_back("displacement", d);
     if (h5::has_snapshot_analysis(f, s)) {
       const h5::SnapshotAnalysisRecord ar = h5::read_snapshot_analysis(f, s);
@@ -160,12 +173,14 @@ void run_export(const ExportArgs& a) {
           SurfaceTexture t{name, std::vector<double>(v.data(), v.data() + v.size())};
           for (double& x : t.values) x *= factor;
           fr.textures.push_back(std::move(t));
+          fr.intents.push_back(GiftiIntent::Shape);  // curvature-like: a measure of the surface's shape
         };
         tex("A1", r.a1, 1.0);
         tex("A1_curv", r.a1_curv, 1.0 / length_factor);
         tex("A2", r.a2, 1.0 / length_factor);
         if (r.texture_smoothed.size() == r.a1.size())
           tex(r.texture + "_smoothed", r.texture_smoothed, r.texture == "A1" ? 1.0 : 1.0 / length_factor);
+        if (r.sphere.rows() == fr.surface.V.rows()) fr.sphere = r.sphere;
       }
     }
     for (ExportFormat fm : formats) {
@@ -194,6 +209,12 @@ void run_export(const ExportArgs& a) {
     fmt::print("exported {} snapshot(s) of {} to {}: {} files ({}) in {}{}\n", steps.size(), a.file, dir.string(),
                nfiles, names, units,
                want_xdmf && input_units ? "; the .xdmf references the HDF5 datasets, in normalised units" : "");
+    const bool want_gifti = std::find(formats.begin(), formats.end(), ExportFormat::Gifti) != formats.end();
+    if (want_gifti && input_units && frame.units != "mm")
+      fmt::print(stderr,
+                 "cortexfold: note: GIFTI readers (Workbench, FreeSurfer) take coordinates as mm; {} records its "
+                 "input's unit as {}: for a mesh in mm run `cortexfold simulate ... --input-units mm`\n",
+                 a.file, frame.units);
   }
 }
 
@@ -214,6 +235,9 @@ void register_export(CLI::App& app) {
       ->delimiter(',');
   sub->add_option("--units", args->units,
                   "input: the input file's units and frame (default); normalised: the model's (largest half-extent 1)");
+  sub->add_option("--hemisphere", args->hemisphere,
+                  "GIFTI AnatomicalStructurePrimary: lh, rh, both (Cortex; default) or a GIFTI/Workbench structure "
+                  "name (CortexLeft, ...)");
   sub->add_option("--stem", args->stem, "file name stem (default: the result file's)");
   sub->add_flag("--quiet", args->quiet, "print nothing on success");
   sub->callback([args] { run_export(*args); });

@@ -1,10 +1,13 @@
 // `cortexfold simulate MESH --out run.h5 (--steps N | --t-end T) [--snapshot-steps ..]
 //  [--snapshot-t ..] [--perturb a,b] [--config run.toml] [--set section.key=value ...]
 //  [--checkpoint PATH] [--checkpoint-every N] [--checkpoint-seconds S] [--resume | --fresh]
-//  [--memory-limit SIZE|off] [--quiet]`
+//  [--memory-limit SIZE|off] [--input-units mm|m|um|unknown] [--quiet]`
 // Loads, validates, normalises and reorders the mesh, applies M_ab, runs the growth solver
 // (host/sim/run.hpp) and writes the HDF5 result (docs/hdf5-schema.md) and, next to it, its
 // XDMF 3 sidecar <out without extension>.xdmf (h5::result_xdmf, for ParaView).
+// --input-units records the length unit of the mesh file's coordinates (tet mesh formats carry
+// none: without it the result says "unknown", with it `cortexfold export` says which unit its
+// files are in); /mesh/normalization@input_units.
 #include <fmt/format.h>
 
 #include <cmath>
@@ -29,7 +32,7 @@ namespace cf::cli {
 namespace {
 
 struct SimulateArgs {
-  std::string mesh, out, config, checkpoint, memory_limit;
+  std::string mesh, out, config, checkpoint, memory_limit, input_units;
   std::vector<double> perturb;
   long long checkpoint_every = 0;
   double checkpoint_seconds = 300;
@@ -58,6 +61,10 @@ void run_simulate(const SimulateArgs& a) {
     if (!(std::isfinite(t) && t >= 0))
       throw UsageError(fmt::format("--snapshot-t {}: times must be finite and >= 0", t));
   if (a.resume && a.fresh) throw UsageError("--resume and --fresh exclude each other");
+  if (!a.input_units.empty() && a.input_units != "mm" && a.input_units != "m" && a.input_units != "um" &&
+      a.input_units != "unknown")
+    throw UsageError("--input-units '" + a.input_units +
+                     "': give the length unit of the mesh file's coordinates: mm, m, um or unknown");
   if (a.checkpoint_every < 0) throw UsageError("--checkpoint-every must be >= 0");
   if (!(a.checkpoint_seconds >= 0)) throw UsageError("--checkpoint-seconds must be >= 0");
   RunSpec spec;
@@ -126,6 +133,13 @@ void run_simulate(const SimulateArgs& a) {
   spec.quiet = a.quiet;
   spec.command_line = a.command_line;
   RunSummary r = run_simulation(spec);
+  if (!a.input_units.empty()) {
+    // The run wrote the unit that the mesh format fixes; the user's word replaces it (before
+    // the sidecar, whose comment names it). open_update edits a copy and renames it on commit.
+    h5::File f = h5::File::open_update(spec.out);
+    f.set_attr("/mesh/normalization", "input_units", a.input_units);
+    f.commit();
+  }
   {
     const h5::ResultXdmf view = h5::result_xdmf(h5::File::open_read(spec.out));
     write_xdmf(xdmf, spec.out, view.entities, view.comment);
@@ -171,6 +185,10 @@ void register_simulate(CLI::App& app) {
                   "memory the run may use (512M, 8G, ...; off: no check); default $CORTEXFOLD_MEMORY_LIMIT, else "
                   "the available memory (MemAvailable, cgroup limit). The run is refused up front when its estimate "
                   "exceeds it");
+  sub->add_option("--input-units", args->input_units,
+                  "length unit of the mesh file's coordinates, recorded in the result for `cortexfold export`: mm, m, "
+                  "um or unknown (default: the unit the format fixes, else unknown; a mesh made by `mesh "
+                  "from-surface` from a GIFTI or FreeSurfer surface is in mm)");
   sub->add_flag("--quiet", args->quiet, "no progress or log lines");
   sub->callback([args, steps_opt, t_end_opt] {
     args->steps_given = steps_opt->count() > 0;
@@ -183,6 +201,7 @@ void register_simulate(CLI::App& app) {
     if (args->snapshot_nodes) cl += " --snapshot-nodes";
     if (!args->perturb.empty()) cl += " --perturb " + fmt::format("{}", fmt::join(args->perturb, ","));
     if (!args->config.empty()) cl += " --config " + args->config;
+    if (!args->input_units.empty()) cl += " --input-units " + args->input_units;
     for (const auto& s : args->sets) cl += " --set " + s;
     args->command_line = cl;
     run_simulate(*args);

@@ -57,11 +57,14 @@ fs::path export_file(const fs::path& dir, const std::string& stem, std::int64_t 
 }
 
 std::vector<fs::path> export_files(const fs::path& dir, const std::string& stem, std::int64_t step, ExportFormat fmt,
-                                   bool with_textures) {
+                                   bool with_textures, bool with_sphere) {
   switch (fmt) {
-    case ExportFormat::Gifti:
-      if (with_textures) return {export_file(dir, stem, step, ".surf.gii"), export_file(dir, stem, step, ".shape.gii")};
-      return {export_file(dir, stem, step, ".surf.gii")};
+    case ExportFormat::Gifti: {
+      std::vector<fs::path> out{export_file(dir, stem, step, ".surf.gii")};
+      if (with_textures) out.push_back(export_file(dir, stem, step, ".shape.gii"));
+      if (with_sphere) out.push_back(export_file(dir, stem, step, ".sphere.surf.gii"));
+      return out;
+    }
     case ExportFormat::Vtu:
       return {export_file(dir, stem, step, ".vtu")};
     case ExportFormat::Off:
@@ -76,13 +79,35 @@ std::vector<fs::path> export_files(const fs::path& dir, const std::string& stem,
 
 std::vector<fs::path> write_export_frame(const ExportFrame& fr, ExportFormat fmt, const fs::path& dir,
                                          const std::string& stem) {
-  const std::vector<fs::path> files = export_files(dir, stem, fr.step, fmt, !fr.textures.empty());
+  const bool with_sphere = fr.sphere.rows() > 0;
+  const std::vector<fs::path> files = export_files(dir, stem, fr.step, fmt, !fr.textures.empty(), with_sphere);
   switch (fmt) {
-    case ExportFormat::Gifti:
+    case ExportFormat::Gifti: {
       // Float32 positions: what FreeSurfer and Connectome Workbench write and read.
-      write_gifti_surface(fr.surface, files[0].string(), GiftiPrecision::Float32);
-      if (!fr.textures.empty()) write_gifti_textures(fr.textures, files[1].string());
+      GiftiSurfaceOptions so;
+      so.precision = GiftiPrecision::Float32;
+      so.structure = fr.gifti.structure;
+      so.structure_secondary = fr.gifti.structure_secondary;
+      so.geometric_type = GiftiGeometricType::Anatomical;
+      write_gifti_surface(fr.surface, files[0].string(), so);
+      if (!fr.textures.empty()) {
+        GiftiTextureOptions to;
+        to.structure = fr.gifti.structure;
+        to.intents = fr.intents;
+        write_gifti_textures(fr.textures, files[1].string(), to);
+      }
+      if (with_sphere) {
+        if (fr.sphere.rows() != fr.surface.V.rows())
+          throw std::invalid_argument("export: the sphere map has " + std::to_string(fr.sphere.rows()) +
+                                      " rows, the surface " + std::to_string(fr.surface.V.rows()) + " vertices");
+        SurfaceMesh sphere;
+        sphere.V = fr.sphere;
+        sphere.F = fr.surface.F;
+        so.geometric_type = GiftiGeometricType::Spherical;
+        write_gifti_surface(sphere, files.back().string(), so);
+      }
       break;
+    }
     case ExportFormat::Vtu:
       write_surface_vtu_binary(fr.surface, files[0].string(), fr.textures, fr.vectors);
       break;

@@ -1,9 +1,11 @@
 #pragma once
 // Snapshot export (`cortexfold export`, docs/export.md): one surface per time step in the
 // formats that other tools open, named <stem>_step<N>.<ext> in one folder.
-//   gifti  <stem>_step<N>.surf.gii (NIFTI_INTENT_POINTSET float32 + TRIANGLE) and, when the
-//          frame has textures, <stem>_step<N>.shape.gii (one NIFTI_INTENT_SHAPE array each,
-//          named by the texture) -- nibabel, Connectome Workbench, FreeSurfer
+//   gifti  <stem>_step<N>.surf.gii (NIFTI_INTENT_POINTSET float32 + TRIANGLE, GeometricType
+//          Anatomical, AnatomicalStructurePrimary/Secondary from ExportGifti), when the frame
+//          has textures <stem>_step<N>.shape.gii (one array each, named by the texture, with
+//          its intent), and when it has a sphere map <stem>_step<N>.sphere.surf.gii
+//          (GeometricType Spherical) -- nibabel, Connectome Workbench, FreeSurfer
 //   vtu    <stem>_step<N>.vtu (VTK XML UnstructuredGrid of triangles, base64 binary float64,
 //          point data = textures and vectors) and <stem>.pvd, the time series (timestep =
 //          model time) -- ParaView, VisIt, meshio
@@ -17,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include "host/io/surface_formats.hpp"
 #include "host/io/surface_io.hpp"
 #include "host/mesh/surface_mesh.hpp"
 
@@ -29,13 +32,27 @@ enum class ExportFormat { Gifti, Vtu, Off, Stl, Xdmf };
 std::vector<ExportFormat> parse_export_formats(const std::string& list, const std::string& option);
 const char* export_format_name(ExportFormat f);
 
+/// GIFTI metadata of an export (Connectome Workbench reads both names; without them it shows
+/// the structure and the surface type as "Invalid").
+struct ExportGifti {
+  /// AnatomicalStructurePrimary (gifti_structure_name spelling, e.g. CortexLeft, Cortex);
+  /// empty: omitted.
+  std::string structure;
+  /// AnatomicalStructureSecondary of the anatomical surface: the simulated surface is the
+  /// outer cortical surface, Pial.
+  std::string structure_secondary = "Pial";
+};
+
 /// One time step of an export.
 struct ExportFrame {
   std::int64_t step = 0;
   double t = 0;  ///< model time
   SurfaceMesh surface;
   std::vector<SurfaceTexture> textures;                 ///< per vertex
+  std::vector<GiftiIntent> intents;                     ///< one per texture (GIFTI), or empty: Shape for all
   std::vector<std::pair<std::string, MatX3r>> vectors;  ///< per vertex, #V x 3 (VTU only)
+  MatX3r sphere;                                        ///< #V x 3 sphere map (GIFTI only); 0 rows: none
+  ExportGifti gifti;
 };
 
 /// "<dir>/<stem>_step<step><ext>" (ext with its dot, e.g. ".surf.gii").
@@ -43,9 +60,11 @@ std::filesystem::path export_file(const std::filesystem::path& dir, const std::s
                                   const std::string& ext);
 
 /// The files write_export_frame writes for `fmt` (without the .pvd), so a caller can check
-/// them before any work. `with_textures`: whether the frame has textures (GIFTI .shape.gii).
+/// them before any work. `with_textures`: whether the frame has textures (GIFTI .shape.gii);
+/// `with_sphere`: whether it has a sphere map (GIFTI .sphere.surf.gii, listed last).
 std::vector<std::filesystem::path> export_files(const std::filesystem::path& dir, const std::string& stem,
-                                                std::int64_t step, ExportFormat fmt, bool with_textures);
+                                                std::int64_t step, ExportFormat fmt, bool with_textures,
+                                                bool with_sphere = false);
 
 /// Writes the frame in one format (Xdmf: nothing here, see host/io/xdmf.hpp); returns the files
 /// written. Each file is written atomically.

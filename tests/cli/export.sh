@@ -101,6 +101,55 @@ assert "A2" in attrs, attrs
 print("export checks ok")
 PYEOF
 
+# GIFTI metadata: structure from --hemisphere, secondary Pial, GeometricType, intents, and the
+# analysis' sphere map as its own Spherical surface.
+expect_exit 0 "export gifti --hemisphere rh" -- "$CF" export run.h5 -o outg --format gifti --step 40 --hemisphere rh
+expect_out "note: GIFTI readers (Workbench, FreeSurfer) take coordinates as mm" "unknown units noted for GIFTI"
+$PY - outg run.h5 <<'PYEOF' || fail=1
+import sys, h5py, numpy as np, nibabel as nib
+out, res = sys.argv[1:]
+def meta(img):  # the POINTSET array's metadata over the file's
+    m = dict(img.meta)
+    m.update(img.get_arrays_from_intent("NIFTI_INTENT_POINTSET")[0].meta)
+    return m
+s = nib.load(out + "/run_step40.surf.gii")
+m = meta(s)
+assert m.get("AnatomicalStructurePrimary") == "CortexRight", m
+assert m.get("AnatomicalStructureSecondary") == "Pial" and m.get("GeometricType") == "Anatomical", m
+tex = nib.load(out + "/run_step40.shape.gii")
+assert tex.meta.get("AnatomicalStructurePrimary") == "CortexRight", dict(tex.meta)
+code = nib.nifti1.intent_codes
+intents = {a.meta.get("Name"): a.intent for a in tex.darrays}
+assert intents["displacement_magnitude"] == code["NIFTI_INTENT_NONE"], intents
+for n in ("A1", "A1_curv", "A2"):
+    assert intents[n] == code["NIFTI_INTENT_SHAPE"], intents
+smoothed = [n for n in intents if n.endswith("_smoothed")]
+assert smoothed and all(intents[n] == code["NIFTI_INTENT_SHAPE"] for n in smoothed), intents
+f = h5py.File(res, "r")
+sph = "analysis/000040/sphere/coords"
+assert sph in f, "the analysis of step 40 stored no sphere map: " + f["analysis/000040/sphere"].attrs["status"]
+sp = nib.load(out + "/run_step40.sphere.surf.gii")
+m = meta(sp)
+assert m.get("GeometricType") == "Spherical" and m.get("AnatomicalStructurePrimary") == "CortexRight", m
+P = sp.agg_data("NIFTI_INTENT_POINTSET")
+assert np.allclose(P, f[sph][()], rtol=0, atol=1e-6), abs(P - f[sph][()]).max()
+assert np.array_equal(sp.agg_data("NIFTI_INTENT_TRIANGLE"), s.agg_data("NIFTI_INTENT_TRIANGLE"))
+print("gifti metadata checks ok")
+PYEOF
+[ -e outg/run_step40.off ] && { echo "FAIL: --format gifti wrote OFF"; fail=1; }
+expect_exit 2 "bad --hemisphere" -- "$CF" export run.h5 -o bad --format gifti --hemisphere middle
+expect_out "CortexLeft" "accepted structure names listed"
+
+# --input-units: recorded in the result, and export writes in that unit and says so.
+expect_exit 0 "simulate --input-units um" -- "$CF" simulate mm.mesh --out um.h5 --steps 0 --input-units um --quiet
+expect_exit 0 "export um" -- "$CF" export um.h5 -o outu --format off
+expect_out "in the input's um and frame of mm.mesh" "export names the recorded unit"
+$PY -c "import h5py,sys; u=h5py.File('um.h5','r')['mesh/normalization'].attrs['input_units']; sys.exit(0 if u=='um' else 1)" \
+  && pass_count=$((pass_count + 1)) || { echo "FAIL: um.h5 does not record input_units um"; fail=1; }
+[ -s um.xdmf ] && pass_count=$((pass_count + 1)) || { echo "FAIL: no um.xdmf"; fail=1; }
+expect_exit 2 "bad --input-units" -- "$CF" simulate mm.mesh --out bad.h5 --steps 0 --input-units inch
+expect_out "--input-units 'inch'" "bad unit named"
+
 # refusals
 expect_exit 2 "unknown format" -- "$CF" export run.h5 -o bad --format gifti,obj
 expect_out "unknown format 'obj'" "format named"
