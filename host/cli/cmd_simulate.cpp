@@ -134,8 +134,8 @@ void run_simulate(const SimulateArgs& a) {
   spec.command_line = a.command_line;
   RunSummary r = run_simulation(spec);
   if (!a.input_units.empty()) {
-    // The run wrote the unit that the mesh format fixes; the user's word replaces it (before
-    // the sidecar, whose comment names it). open_update edits a copy and renames it on commit.
+    // The run wrote the unit that the mesh format fixes; the user's word replaces it.
+    // open_update edits a copy of the result and renames it over the original on commit.
     h5::File f = h5::File::open_update(spec.out);
     f.set_attr("/mesh/normalization", "input_units", a.input_units);
     f.commit();
