@@ -10,6 +10,18 @@ target_compile_options(cortexfold_warnings INTERFACE -Wall -Wextra -Wshadow
                        $<$<BOOL:${CORTEXFOLD_WERROR}>:-Werror> $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 include(cmake/cortexfold_helpers.cmake)
 cortexfold_add_library(cortexfold_kernels kernels PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+# Eigen's NEON packet math forms its products with pmadd, which is vfmaq_f64 (fused) when
+# __ARM_FEATURE_FMA is defined (always, on aarch64) and vmlaq_f64 (a separate multiply and add)
+# otherwise; -ffp-contract=off cannot unfuse the intrinsic. Without the macro, Eigen's NEON code
+# (2 doubles per packet, as SSE2) evaluates every fixed-size expression in the order and with
+# the roundings of its SSE2 code on x86-64 (the baseline build): the scalar paths built on
+# Eigen (the inverted branch's SVD and products, the energies, the set-up) then give the x86-64
+# bits (tests/kernels/test_isa_bits.cpp). Nothing else in the toolchain's headers reads the
+# macro (arm_neon.h defines vfmaq_f64 unconditionally; FP_FAST_FMA follows __FP_FAST_FMA).
+# PUBLIC: every translation unit that shares Eigen code with the kernels must agree on it.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
+  target_compile_options(cortexfold_kernels PUBLIC -U__ARM_FEATURE_FMA)
+endif()
 
 if(CORTEXFOLD_BUILD_TESTS)
   enable_testing()

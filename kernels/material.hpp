@@ -44,6 +44,7 @@
 #include <string>
 #include <utility>
 
+#include "kernels/portable_math.hpp"
 #include "kernels/types.hpp"
 
 namespace cf {
@@ -165,7 +166,7 @@ template <class Law>
 Mat3 law_stress_regular(const Law& law, const Mat3& F, real_t mu, real_t Ja) {
   const Mat3 B = F * F.transpose();
   const real_t I1 = B.trace();
-  const RegularInvariants k{1.0 / std::cbrt(F.determinant()), I1, 0.5 * (I1 * I1 - (B * B).trace())};
+  const RegularInvariants k{1.0 / portable_cbrt(F.determinant()), I1, 0.5 * (I1 * I1 - (B * B).trace())};
   const StressCoefficients s = law.stress_coefficients(k, mu, Ja);
   return s.a * F + s.b * (B * F) + s.c * cofactor(F);
 }

@@ -58,7 +58,7 @@ struct MooneyRivlin {
   DevAtS deviatoric(real_t s1, real_t s2, real_t s3, real_t mu) const {
     const real_t s[3] = {s1, s2, s3};
     const real_t J = s1 * s2 * s3;
-    const real_t q1 = std::cbrt(J) * std::cbrt(J), q2 = q1 * q1;  // J^{2/3}, J^{4/3}
+    const real_t q1 = portable_cbrt(J) * portable_cbrt(J), q2 = q1 * q1;  // J^{2/3}, J^{4/3}
     const real_t S1 = s1 * s1 + s2 * s2 + s3 * s3;
     const real_t S2 = s1 * s1 * s2 * s2 + s2 * s2 * s3 * s3 + s1 * s1 * s3 * s3;
     const real_t w1 = 0.5 * mu * (1.0 - beta), w2 = 0.5 * mu * beta;
@@ -96,7 +96,7 @@ struct MooneyRivlin {
       const real_t J = F.determinant();
       const Mat3 B = F * F.transpose();
       const real_t I1 = B.trace(), I2 = 0.5 * (I1 * I1 - (B * B).trace());
-      const real_t q1 = std::cbrt(J) * std::cbrt(J);
+      const real_t q1 = portable_cbrt(J) * portable_cbrt(J);
       return 0.5 * mu * ((1.0 - beta) * (I1 / q1 - 3.0) + beta * (I2 / (q1 * q1) - 3.0)) + K / 2 * (J - 1) * (J - 1);
     }
     Mat3 U, V;

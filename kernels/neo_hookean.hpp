@@ -36,7 +36,7 @@ struct NeoHookean {
   /// Extrapolated principal stresses P̂ (model.md §4); s(0) = s1 the smallest (signed).
   Vec3 principal_stress_extrapolated(const Vec3& s, real_t mu, real_t Ja) const {
     const real_t s1 = s(0), s2 = s(1), s3 = s(2), e = eps;
-    const real_t q = std::cbrt(e * s2 * s3) * std::cbrt(e * s2 * s3);
+    const real_t q = portable_cbrt(e * s2 * s3) * portable_cbrt(e * s2 * s3);
     const real_t p = K * (Ja - 1.0);
     Vec3 P;
     P(0) = mu / (3 * q) * (2 * e - s2 * s2 / e - s3 * s3 / e) + p * s2 * s3;
@@ -63,7 +63,7 @@ struct NeoHookean {
     Vec3 s;
     signed_svd(F, U, s, V);
     const real_t s1 = s(0), s2 = s(1), s3 = s(2), e = eps;
-    const real_t q = std::cbrt(e * s2 * s3) * std::cbrt(e * s2 * s3);
+    const real_t q = portable_cbrt(e * s2 * s3) * portable_cbrt(e * s2 * s3);
     const real_t wdev_eps = mu / 2 * ((e * e + s2 * s2 + s3 * s3) / q - 3.0);
     const real_t dwdev = mu / (3 * q) * (2 * e - s2 * s2 / e - s3 * s3 / e);
     const real_t J = s1 * s2 * s3;
