@@ -69,7 +69,8 @@ struct Case {
   std::uint64_t hash;  ///< x86-64 baseline kernels
 };
 
-/// A graded box with growth, contact and a few inverted tets at a corner, 25 steps.
+/// A graded box with growth, contact and a few inverted tets at a corner, 25 steps: the hash
+/// of x, v, f and the elastic energy.
 std::uint64_t run_hash(const Case& c, bool avx512, bool avx2, std::string* isa) {
   auto m = test::make_box(6, 5, 4, 1.2, 1.0, 0.8);
   for (size_t i = 0; i < m.depth.size(); ++i) m.depth[i] = 0.8 - m.x0[3 * i + 2];
@@ -94,7 +95,9 @@ std::uint64_t run_hash(const Case& c, bool avx512, bool avx2, std::string* isa) 
   s.set_state(x, std::vector<real_t>(x.size(), 0.0), 0.3, 0);
   EXPECT_GT(s.stats().inverted, 0) << "the case must exercise the inverted branch";
   s.step(25);
-  return fnv1a(s.f(), fnv1a(s.v(), fnv1a(s.x())));
+  const std::uint64_t h = fnv1a(s.f(), fnv1a(s.v(), fnv1a(s.x())));
+  // and the elastic energy (the scalar Eigen paths of both branches: SVD, products, norms)
+  return fnv1a({s.elastic_energy()}, h);
 }
 
 std::string name(const Case& c) {
@@ -106,18 +109,18 @@ TEST(IsaBits, EveryKernelVariantGivesTheX86BaselineBitsOnEveryIsa) {
   // thread-buffers: bits fixed for a fixed thread count (2 here); atomic: 1 thread (its order
   // is the thread timing otherwise); the rest at 2 threads (bitwise independent of it)
   const std::vector<Case> cases = {
-      {MaterialLaw::NeoHookean, GrowthMode::Tangential, ScatterVariant::BlockColoured, 0x2e3688d415c2e664ULL},
-      {MaterialLaw::NeoHookean, GrowthMode::Tangential, ScatterVariant::ElementColoured, 0x4a693d00a9db1c68ULL},
-      {MaterialLaw::NeoHookean, GrowthMode::Tangential, ScatterVariant::ThreadBuffers, 0x355bf7ea36910282ULL},
-      {MaterialLaw::NeoHookean, GrowthMode::Tangential, ScatterVariant::Atomic, 0x2f8e3f1b904d8200ULL},
-      {MaterialLaw::NeoHookean, GrowthMode::Tangential, ScatterVariant::Serial, 0x2f8e3f1b904d8200ULL},
-      {MaterialLaw::NeoHookean, GrowthMode::Isotropic, ScatterVariant::BlockColoured, 0x4b1da4dd20c9ad63ULL},
-      {MaterialLaw::MooneyRivlin, GrowthMode::Tangential, ScatterVariant::BlockColoured, 0xdcdef755fc30cdcdULL},
-      {MaterialLaw::MooneyRivlin, GrowthMode::Tangential, ScatterVariant::ElementColoured, 0x5c2b29907ac2e097ULL},
-      {MaterialLaw::MooneyRivlin, GrowthMode::Tangential, ScatterVariant::ThreadBuffers, 0xd1fa56c9eb595312ULL},
-      {MaterialLaw::MooneyRivlin, GrowthMode::Tangential, ScatterVariant::Atomic, 0x7ca07adeed9d8bdcULL},
-      {MaterialLaw::MooneyRivlin, GrowthMode::Tangential, ScatterVariant::Serial, 0x7ca07adeed9d8bdcULL},
-      {MaterialLaw::MooneyRivlin, GrowthMode::Isotropic, ScatterVariant::BlockColoured, 0x4776031f42c3fa53ULL},
+      {MaterialLaw::NeoHookean, GrowthMode::Tangential, ScatterVariant::BlockColoured, 0xb0da6bb8a251bca7ULL},
+      {MaterialLaw::NeoHookean, GrowthMode::Tangential, ScatterVariant::ElementColoured, 0xdd2e19b435a1cf2dULL},
+      {MaterialLaw::NeoHookean, GrowthMode::Tangential, ScatterVariant::ThreadBuffers, 0x6e24deb60095e960ULL},
+      {MaterialLaw::NeoHookean, GrowthMode::Tangential, ScatterVariant::Atomic, 0x1d736484bbcc73e1ULL},
+      {MaterialLaw::NeoHookean, GrowthMode::Tangential, ScatterVariant::Serial, 0x1d736484bbcc73e1ULL},
+      {MaterialLaw::NeoHookean, GrowthMode::Isotropic, ScatterVariant::BlockColoured, 0xdfe04baa09c9b955ULL},
+      {MaterialLaw::MooneyRivlin, GrowthMode::Tangential, ScatterVariant::BlockColoured, 0x36774139894753d2ULL},
+      {MaterialLaw::MooneyRivlin, GrowthMode::Tangential, ScatterVariant::ElementColoured, 0xa230b29f7a708cccULL},
+      {MaterialLaw::MooneyRivlin, GrowthMode::Tangential, ScatterVariant::ThreadBuffers, 0x5a05003ea7325afbULL},
+      {MaterialLaw::MooneyRivlin, GrowthMode::Tangential, ScatterVariant::Atomic, 0x7c2b50f7ad0d210cULL},
+      {MaterialLaw::MooneyRivlin, GrowthMode::Tangential, ScatterVariant::Serial, 0x7c2b50f7ad0d210cULL},
+      {MaterialLaw::MooneyRivlin, GrowthMode::Isotropic, ScatterVariant::BlockColoured, 0xe6eff492b08ca837ULL},
   };
   const int threads0 = omp_get_max_threads();
   for (const auto& c : cases) {
