@@ -70,7 +70,7 @@ inline real_t portable_cbrt(real_t x) {
   const int k = (e >= 0 ? e : e - 2) / 3;
   const int r = e - 3 * k;
   const real_t m = real_of((b & 0x000FFFFFFFFFFFFFULL) | (static_cast<std::uint64_t>(1023 + r) << 52));  // [1, 8)
-  const real_t f = real_of((b & 0x000FFFFFFFFFFFFFULL) | 0x3FF0000000000000ULL);                        // [1, 2)
+  const real_t f = real_of((b & 0x000FFFFFFFFFFFFFULL) | 0x3FF0000000000000ULL);                         // [1, 2)
   // cbrt(f) ~ 0.74 + 0.26 f on [1, 2], times cbrt(2^r)
   constexpr real_t kCbrt2[3] = {1.0, 1.2599210498948731648, 1.5874010519681994748};
   real_t y = (0.74 + 0.26 * f) * kCbrt2[r];
