@@ -8,13 +8,21 @@
 #   bash scripts/test-aarch64.sh            (needs: apt-get install g++-aarch64-linux-gnu qemu-user-static googletest)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-for tool in aarch64-linux-gnu-g++ qemu-aarch64-static; do
+for tool in aarch64-linux-gnu-g++ aarch64-linux-gnu-objdump qemu-aarch64-static; do
   command -v "$tool" >/dev/null || { echo "test-aarch64: $tool not found (apt-get install -y g++-aarch64-linux-gnu qemu-user-static)" >&2; exit 2; }
 done
 [ -d /usr/src/googletest ] || { echo "test-aarch64: /usr/src/googletest not found (apt-get install -y googletest)" >&2; exit 2; }
 t0=$(date +%s)
 cmake --preset aarch64 >/dev/null
 cmake --build --preset aarch64 -j2
+# no fused multiply-add may be left in the kernels (-ffp-contract=off; Eigen's NEON pmadd
+# unfused by -U__ARM_FEATURE_FMA, cmake/kernels_only.cmake): it would change the bits
+fused=$(for o in build/aarch64/CMakeFiles/cortexfold_kernels.dir/kernels/*.o; do
+  aarch64-linux-gnu-objdump -d "$o"; done | grep -cE '\s(fmla|fmls|fmadd|fmsub|fnmadd|fnmsub)\s' || true)
+if [ "$fused" != 0 ]; then
+  echo "test-aarch64: $fused fused multiply-add instructions in the kernel objects (they change the bits)" >&2
+  exit 1
+fi
 export OMP_NUM_THREADS=2
 ctest --preset aarch64
 # the bits side by side: aarch64 (emulated) and, if built, x86-64
