@@ -46,9 +46,10 @@ inline void two_prod(real_t a, real_t b, real_t* p, real_t* e) {
 
 /// Cube root of a double, the same bits on every platform; cbrt(-x) = -cbrt(x), cbrt(+-0) = +-0,
 /// cbrt(+-inf) = +-inf, NaN for NaN. Accuracy: within 1 ulp of the exact cube root (tested
-/// against the x87 long double cbrtl on 10^6 inputs over the whole exponent range: at most
-/// 1 ulp, correctly rounded in all but inputs whose cube root lies within ~1e-16 ulp-fractions
-/// of a rounding midpoint), exact on perfect cubes (tests/kernels/test_portable_math.cpp).
+/// against the long double cbrtl on 10^6 inputs over the whole exponent range: at most 1 ulp;
+/// on x86-64 it differs from cbrtl rounded to double in about 2 of 10^4 inputs, where that
+/// reference is itself rounded twice), exact on perfect cubes and powers of 8
+/// (tests/kernels/test_portable_math.cpp).
 /// Method: x = m 2^(3k) with m in [1, 8) from the exponent bits; cbrt(m) in [1, 2) from a
 /// linear guess (error < 1.4 %) and four Newton steps y <- (2 y + m / y^2) / 3 (error
 /// < 1e-15 relative); then one correction y + (m - y^3) / (3 y^2) with the residual m - y^3
