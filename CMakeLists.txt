@@ -104,7 +104,7 @@ cortexfold_add_library(cortexfold_mesh host/mesh PUBLIC cortexfold_core nanoflan
 cortexfold_add_library(cortexfold_io host/io PUBLIC cortexfold_mesh PRIVATE z)  # zlib: GIFTI GZipBase64Binary
 cortexfold_add_library(cortexfold_gen host/gen PUBLIC cortexfold_mesh PRIVATE cortexfold_gmsh)
 cortexfold_add_library(cortexfold_output host/output
-  PUBLIC cortexfold_mesh HDF5::HDF5 tomlplusplus::tomlplusplus)
+  PUBLIC cortexfold_mesh cortexfold_io HDF5::HDF5 tomlplusplus::tomlplusplus)  # io: the XDMF view's types
 cortexfold_add_library(cortexfold_analysis host/analysis
   PUBLIC cortexfold_mesh cortexfold_io cortexfold_output PRIVATE cortexfold_cholmod cortexfold_qhull PkgConfig::ARPACK)
 cortexfold_add_library(cortexfold_sim host/sim

@@ -9,22 +9,12 @@
 #include <cstdint>
 #include <cstring>
 
+#include "kernels/fast_math.hpp"  // as_bits, as_real
 #include "kernels/types.hpp"
 
 namespace cf {
 
 namespace portable_detail {
-
-inline std::uint64_t bits_of(real_t d) {
-  std::uint64_t u;
-  std::memcpy(&u, &d, sizeof u);
-  return u;
-}
-inline real_t real_of(std::uint64_t u) {
-  real_t d;
-  std::memcpy(&d, &u, sizeof d);
-  return d;
-}
 
 /// a = hi + lo exactly, hi with at most 26 significant bits (Veltkamp splitting, |a| < 2^995).
 inline void split(real_t a, real_t* hi, real_t* lo) {
@@ -57,21 +47,21 @@ inline void two_prod(real_t a, real_t b, real_t* p, real_t* e) {
 /// rounding; the result is scaled by 2^k exactly.
 inline real_t portable_cbrt(real_t x) {
   using namespace portable_detail;
-  std::uint64_t b = bits_of(x);
+  std::uint64_t b = as_bits(x);
   const std::uint64_t sign = b & 0x8000000000000000ULL;
   b &= ~0x8000000000000000ULL;
   if (b == 0 || b >= 0x7FF0000000000000ULL) return x + x;  // +-0 (sign kept), +-inf, NaN
   int e = static_cast<int>(b >> 52);
   if (e == 0) {  // subnormal: scale by 2^54 exactly
-    b = bits_of(real_of(b) * 18014398509481984.0);
+    b = as_bits(as_real(b) * 18014398509481984.0);
     e = static_cast<int>(b >> 52) - 54;
   }
   e -= 1023;  // x = f 2^e, f in [1, 2)
   // e = 3 k + r with r in {0, 1, 2} (floor division for negative e)
   const int k = (e >= 0 ? e : e - 2) / 3;
   const int r = e - 3 * k;
-  const real_t m = real_of((b & 0x000FFFFFFFFFFFFFULL) | (static_cast<std::uint64_t>(1023 + r) << 52));  // [1, 8)
-  const real_t f = real_of((b & 0x000FFFFFFFFFFFFFULL) | 0x3FF0000000000000ULL);                         // [1, 2)
+  const real_t m = as_real((b & 0x000FFFFFFFFFFFFFULL) | (static_cast<std::uint64_t>(1023 + r) << 52));  // [1, 8)
+  const real_t f = as_real((b & 0x000FFFFFFFFFFFFFULL) | 0x3FF0000000000000ULL);                         // [1, 2)
   // cbrt(f) ~ 0.74 + 0.26 f on [1, 2], times cbrt(2^r)
   constexpr real_t kCbrt2[3] = {1.0, 1.2599210498948731648, 1.5874010519681994748};
   real_t y = (0.74 + 0.26 * f) * kCbrt2[r];
@@ -84,8 +74,8 @@ inline real_t portable_cbrt(real_t x) {
   const real_t res = ((m - q) - qe) - s;  // m - q exact (Sterbenz: q within a factor 2 of m)
   y = y + res / (3.0 * p);
   // times 2^k (k in [-358, 341]: a normal power of two, the product is exact)
-  const real_t scale = real_of(static_cast<std::uint64_t>(1023 + k) << 52);
-  return real_of(bits_of(y * scale) | sign);
+  const real_t scale = as_real(static_cast<std::uint64_t>(1023 + k) << 52);
+  return as_real(as_bits(y * scale) | sign);
 }
 
 }  // namespace cf

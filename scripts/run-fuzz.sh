@@ -11,6 +11,7 @@
 # MANIFEST.tsv line (readers) or to tests/fuzz/corpus/fuzz_toml (configs) once fixed, so
 # every later run replays it.
 #   scripts/run-fuzz.sh [seconds-per-target] [target...]   e.g. scripts/run-fuzz.sh 60 fuzz_netgen
+#   scripts/run-fuzz.sh --targets        prints every target's name, one a line, and exits
 #   scripts/run-fuzz.sh --seeds TARGET   prints TARGET's seed files (relative to the source tree),
 #                                        one a line, and exits (no build; tests/cli/fuzz_seeds.sh)
 set -euo pipefail
@@ -43,6 +44,10 @@ seed_files() {  # target -> its seed files, one a line
   done
 }
 
+if [ "${1:-}" = --targets ]; then
+  printf '%s\n' "${all[@]}"
+  exit 0
+fi
 if [ "${1:-}" = --seeds ]; then
   seed_files "${2:?--seeds TARGET}"
   exit 0

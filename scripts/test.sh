@@ -16,6 +16,10 @@
 #   tsan     ThreadSanitizer build of the kernel tests (preset tsan: clang + LLVM libomp +
 #            the Archer OMPT tool) and those tests: bitwise determinism at 1/2/4 threads of
 #            the solver and of contact, every scatter variant against the serial assembly;
+#   aarch64  the kernels and their tests cross-built for aarch64 (Debian's g++-aarch64-linux-gnu)
+#            and run under qemu-aarch64-static (scripts/test-aarch64.sh): every test passes and
+#            the cross-ISA fixtures' bits equal the x86-64 ones; no fused multiply-add in the
+#            kernel objects;
 #   fuzz     libFuzzer: every reader's target (scripts/run-fuzz.sh) for
 #            CORTEXFOLD_FUZZ_SECONDS (default 20) s, two at a time; any crash fails.
 # Environment:
@@ -24,7 +28,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export OMP_NUM_THREADS=2
-stages="${CORTEXFOLD_STAGES:-format release tidy asan tsan fuzz}"
+stages="${CORTEXFOLD_STAGES:-format release tidy asan tsan aarch64 fuzz}"
 if [ "${CORTEXFOLD_SANITIZERS:-1}" = 0 ]; then stages="format release tidy"; fi
 stage() { echo "=== $1 ($(date -u +%H:%M:%S))"; }
 has() { [[ " $stages " == *" $1 "* ]]; }
@@ -91,6 +95,13 @@ preset_stage() {
 }
 if has asan; then preset_stage asan "ASan + UBSan" "fast label"; fi
 if has tsan; then preset_stage tsan "TSan" "kernels, determinism"; fi
+
+if has aarch64; then
+  t=$(date +%s)
+  stage "aarch64 (cross build of the kernels and their tests, run under qemu-aarch64-static)"
+  bash scripts/test-aarch64.sh
+  lap "aarch64 build + tests" "$t"
+fi
 
 if has fuzz; then
   t=$(date +%s)

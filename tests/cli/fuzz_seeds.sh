@@ -6,7 +6,9 @@
 source "$(dirname "$0")/common.sh"
 SRC="$CORTEXFOLD_SOURCE_DIR"
 seeds="$SCRATCH/seeds.txt"
-for t in fuzz_netgen fuzz_medit fuzz_gmsh fuzz_vtu fuzz_off fuzz_stl fuzz_ply fuzz_gifti fuzz_toml; do
+mapfile -t targets < <(bash "$SRC/scripts/run-fuzz.sh" --targets)
+[ "${#targets[@]}" -ge 10 ] && pass_count=$((pass_count + 1)) || { echo "FAIL: run-fuzz.sh --targets lists ${#targets[@]}"; fail=1; }
+for t in "${targets[@]}"; do
   bash "$SRC/scripts/run-fuzz.sh" --seeds "$t" > "$SCRATCH/$t.txt" || { echo "FAIL: run-fuzz.sh --seeds $t"; fail=1; }
   n=$(wc -l < "$SCRATCH/$t.txt")
   [ "$n" -ge 3 ] && pass_count=$((pass_count + 1)) || { echo "FAIL: $t has only $n seeds"; fail=1; }
