@@ -639,4 +639,27 @@ long long scalar_as_int(const char* bytes, std::size_t i, Scalar s, bool be) {
   });
 }
 
+std::string xml_escape(const std::string& s) {
+  std::string r;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        r += "&amp;";
+        break;
+      case '<':
+        r += "&lt;";
+        break;
+      case '>':
+        r += "&gt;";
+        break;
+      case '"':
+        r += "&quot;";
+        break;
+      default:
+        r += c;
+    }
+  }
+  return r;
+}
+
 }  // namespace cf::io_detail

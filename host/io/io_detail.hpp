@@ -172,6 +172,9 @@ struct XmlElement {
 /// on malformed markup, "empty" on an empty file, "truncated" on unclosed elements.
 XmlElement parse_xml(std::string_view data, const std::string& file);
 
+/// s with the XML special characters & < > " replaced by their entities (attribute values, text).
+std::string xml_escape(const std::string& s);
+
 /// Reorders/filters the triangles a volume-mesh file lists (Medit, Gmsh, VTU) before they are
 /// kept in TetMesh::file_triangles: those formats may also list internal interfaces between
 /// sub-domains (faces shared by two tets); those are dropped so the remaining list can be

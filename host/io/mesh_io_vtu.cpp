@@ -325,36 +325,13 @@ void check_field(const MeshField& f, Eigen::Index rows, const char* where_) {
   }
 }
 
-std::string xml_escape(const std::string& s) {
-  std::string r;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        r += "&amp;";
-        break;
-      case '<':
-        r += "&lt;";
-        break;
-      case '>':
-        r += "&gt;";
-        break;
-      case '"':
-        r += "&quot;";
-        break;
-      default:
-        r += c;
-    }
-  }
-  return r;
-}
-
 template <class T>
 void append_array(std::string& out, const char* type, const std::string& name, int ncomp, const std::vector<T>& v,
                   VtuEncoding enc, std::size_t per_line) {
   out += "        <DataArray type=\"";
   out += type;
   out += "\"";
-  if (!name.empty()) out += " Name=\"" + xml_escape(name) + "\"";
+  if (!name.empty()) out += " Name=\"" + io_detail::xml_escape(name) + "\"";
   if (ncomp != 1) out += " NumberOfComponents=\"" + std::to_string(ncomp) + "\"";
   out += enc == VtuEncoding::Ascii ? " format=\"ascii\">\n" : " format=\"binary\">\n";
   if (enc == VtuEncoding::Ascii) {

@@ -5,34 +5,12 @@
 #include <stdexcept>
 
 #include "host/core/atomic_file.hpp"
+#include "host/io/io_detail.hpp"
 
 namespace cf {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string xml_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        o += "&amp;";
-        break;
-      case '<':
-        o += "&lt;";
-        break;
-      case '>':
-        o += "&gt;";
-        break;
-      case '"':
-        o += "&quot;";
-        break;
-      default:
-        o += c;
-    }
-  }
-  return o;
-}
 
 std::string g17(double t) {
   char buf[40];
@@ -44,8 +22,8 @@ std::string data_item(const std::string& h5ref, const XdmfData& d, const std::st
   std::string dims;
   for (std::size_t i = 0; i < d.dims.size(); ++i) dims += (i ? " " : "") + std::to_string(d.dims[i]);
   return indent + "<DataItem Dimensions=\"" + dims + "\" NumberType=\"" + (d.integer ? "Int" : "Float") +
-         "\" Precision=\"" + (d.integer ? "4" : "8") + "\" Format=\"HDF\">" + xml_escape(h5ref + ":" + d.dataset) +
-         "</DataItem>\n";
+         "\" Precision=\"" + (d.integer ? "4" : "8") + "\" Format=\"HDF\">" +
+         io_detail::xml_escape(h5ref + ":" + d.dataset) + "</DataItem>\n";
 }
 
 }  // namespace
@@ -76,7 +54,7 @@ void write_xdmf(const fs::path& xdmf_path, const fs::path& h5_path, const std::v
     << "  <Domain>\n";
   for (const auto& e : entities) {
     if (e.steps.empty()) continue;
-    const std::string name = xml_escape(e.name);
+    const std::string name = io_detail::xml_escape(e.name);
     x << "    <Grid Name=\"" << name << "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
     for (std::size_t i = 0; i < e.steps.size(); ++i) {
       const XdmfGrid& g = e.steps[i];
@@ -90,8 +68,8 @@ void write_xdmf(const fs::path& xdmf_path, const fs::path& h5_path, const std::v
         << data_item(h5ref, g.geometry, "          ") << "        </Geometry>\n";
       for (const auto& a : g.attributes) {
         const bool vec = a.data.dims.size() == 2 && a.data.dims[1] == 3;
-        x << "        <Attribute Name=\"" << xml_escape(a.name) << "\" AttributeType=\"" << (vec ? "Vector" : "Scalar")
-          << "\" Center=\"" << (a.cell ? "Cell" : "Node") << "\">\n"
+        x << "        <Attribute Name=\"" << io_detail::xml_escape(a.name) << "\" AttributeType=\""
+          << (vec ? "Vector" : "Scalar") << "\" Center=\"" << (a.cell ? "Cell" : "Node") << "\">\n"
           << data_item(h5ref, a.data, "          ") << "        </Attribute>\n";
       }
       x << "      </Grid>\n";
