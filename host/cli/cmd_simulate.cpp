@@ -134,14 +134,8 @@ void run_simulate(const SimulateArgs& a) {
   spec.snapshot_nodes = a.snapshot_nodes;
   spec.quiet = a.quiet;
   spec.command_line = a.command_line;
+  spec.input_units = a.input_units;
   RunSummary r = run_simulation(spec);
-  if (!a.input_units.empty()) {
-    // The run wrote the unit that the mesh format fixes; the user's word replaces it.
-    // open_update edits a copy of the result and renames it over the original on commit.
-    h5::File f = h5::File::open_update(spec.out);
-    f.set_attr("/mesh/normalization", "input_units", a.input_units);
-    f.commit();
-  }
   {
     const h5::ResultXdmf view = h5::result_xdmf(h5::File::open_read(spec.out));
     write_xdmf(xdmf, spec.out, view.entities, view.comment);

@@ -9,20 +9,20 @@ void write_result(File& f, const ResultHeader& h, const TetMesh& mesh, const Nor
   write_provenance(f, h.command_line, static_cast<int>(h.omp_threads));
   write_config(f, h.config.toml, h.config.json);
   write_mesh_group(f, mesh, norm, &surface);
-  write_input_frame(f, norm, mesh.source);
+  write_input_frame(f, norm, mesh.source, h.input_units);
   write_perturbation(f, h.perturbation);
   f.set_attr("/", "total_steps", h.total_steps);
   for (const auto& s : snapshots) write_snapshot(f, s);
   if (h.identity) write_run_identity(f, *h.identity);
 }
 
-void write_input_frame(File& f, const Normalization& norm, const std::string& file) {
+void write_input_frame(File& f, const Normalization& norm, const std::string& file, const std::string& units) {
   std::vector<double> R(9);
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) R[static_cast<std::size_t>(3 * i + j)] = norm.rotation(i, j);
   f.write("/mesh/normalization/rotation", R, {3, 3});
   f.set_attr("/mesh/normalization", "input_file", file);
-  f.set_attr("/mesh/normalization", "input_units", input_length_units(file));
+  f.set_attr("/mesh/normalization", "input_units", units.empty() ? input_length_units(file) : units);
 }
 
 InputFrame read_input_frame(const File& f, Normalization* norm) {

@@ -28,6 +28,7 @@ struct ResultHeader {
   PerturbationRecord perturbation;            ///< /perturbation
   std::int64_t total_steps = 0;               ///< root attribute total_steps: the run's last step
   std::optional<RunIdentityRecord> identity;  ///< root attributes run_hash, run_identity
+  std::string input_units;                    ///< /mesh/normalization@input_units; "": the format's
 };
 
 /// Writes a whole result in the order provenance, /config, /mesh (+ surface), /perturbation,
@@ -43,8 +44,9 @@ struct InputFrame {
   std::string file;
   std::string units = "unknown";
 };
-/// Writes the frame record (after write_mesh_group) for `norm` and the input `file`.
-void write_input_frame(File& f, const Normalization& norm, const std::string& file);
+/// Writes the frame record (after write_mesh_group) for `norm` and the input `file`; `units`
+/// as the user declared them, "" for the unit the file's format fixes (input_length_units).
+void write_input_frame(File& f, const Normalization& norm, const std::string& file, const std::string& units = "");
 /// Reads it back; the rotation goes into *norm.
 InputFrame read_input_frame(const File& f, Normalization* norm);
 

@@ -389,6 +389,7 @@ RunSummary run_simulation(const RunSpec& spec) {
   header.perturbation = perturbation_record(spec.perturb_a, spec.perturb_b);
   header.total_steps = spec.steps;
   header.identity = identity.record();
+  header.input_units = spec.input_units;
   h5::write_result(f, header, spec.mesh, spec.norm, surf, snaps);
   write_diagnostic_failures(f, diag_failures);
   f.commit();

@@ -49,6 +49,7 @@ struct RunSpec {
   bool snapshot_nodes = false;  ///< also store every node position in snapshots
   bool quiet = false;
   std::string command_line;
+  std::string input_units;         ///< the mesh file's length unit as declared (--input-units); "": the format's
   std::string label = "simulate";  ///< progress-line prefix
   /// "" or where to keep this run's ProgressStatus (host/core/progress.hpp): written after the
   /// first steps and then every 2 s, removed with the checkpoint when the result is committed.
