@@ -127,7 +127,7 @@ endif()
 # The figure script goes where host/study/figures.cpp looks for it: <bindir>/../share/cortexfold.
 include(GNUInstallDirs)
 install(TARGETS cortexfold RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(FILES scripts/plot_study.py DESTINATION ${CMAKE_INSTALL_DATADIR}/cortexfold)
+install(FILES scripts/plot_study.py scripts/plot_axes.py DESTINATION ${CMAKE_INSTALL_DATADIR}/cortexfold)
 
 # ---------------------------------------------------------------- tests, benchmarks, fuzzers
 if(CORTEXFOLD_BUILD_TESTS)

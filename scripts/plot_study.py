@@ -211,6 +211,12 @@ def main():
     with f:
         if int(f.attrs.get("complete", 0)) != 1:
             fail(f"{args.summary}: incomplete (the study that wrote it was interrupted); rerun the study")
+        if "grid/a" not in f and "grid/axes" in f:  # a grid over model keys: scripts/plot_axes.py
+            import plot_axes  # beside this script (installed with it)
+
+            written = plot_axes.plot_axes(f, outdir, save) + eigenfunctions(f, outdir)
+            print(f"{len(written)} figures in {outdir}")
+            return
         for need in ("grid/a", "grid/b", "steps", "corr"):
             if need not in f:
                 fail(f"{args.summary}: missing /{need}; is this a cortexfold study summary?")

@@ -37,8 +37,25 @@ std::vector<std::pair<std::string, std::string>> read_hashes(const File& f, cons
 
 }  // namespace
 
+std::vector<hsize_t> summary_grid_dims(const StudySummaryRecord& r) {
+  std::vector<hsize_t> d{static_cast<hsize_t>(r.steps.size())};
+  if (r.axes.empty()) {
+    d.push_back(r.grid_a.size());
+    d.push_back(r.grid_b.size());
+  } else if (r.combine == "zip") {
+    d.push_back(r.axes.front().values.size());
+  } else {
+    for (const StudySummaryAxis& a : r.axes) d.push_back(a.values.size());
+  }
+  return d;
+}
+
 void write_study_summary(File& f, const StudySummaryRecord& r) {
-  const size_t na = r.grid_a.size(), nb = r.grid_b.size(), ns = r.steps.size(), cells = ns * na * nb;
+  const std::vector<hsize_t> dims = summary_grid_dims(r);
+  const size_t ns = r.steps.size();
+  size_t cells = 1;
+  for (hsize_t d : dims) cells *= d;
+  const size_t nm = ns ? cells / ns : 0;
   auto require = [](bool ok, const std::string& what) {
     if (!ok) throw std::invalid_argument("write_study_summary: " + what);
   };
@@ -51,17 +68,26 @@ void write_study_summary(File& f, const StudySummaryRecord& r) {
     require(t.status.size() == cells && t.selection.size() == 3 * cells, t.name + ": status/selection sizes");
   }
   require(r.triangles.size() % 3 == 0, "triangles are not nf x 3");
+  require(r.combine == "product" || r.combine == "zip", "combine is not product or zip");
+  if (!r.axes.empty()) {
+    if (r.combine == "zip")
+      for (const StudySummaryAxis& a : r.axes)
+        require(a.values.size() == r.axes.front().values.size(), "zip axes differ");
+    require(r.member_names.size() == nm && r.member_dt.size() == nm && r.member_steps.size() == nm * ns,
+            "member names/dt/steps are not one per member");
+  }
 
   write_provenance(f, r.command_line, r.omp_threads);
   write_config(f, r.config_toml, r.config_json);
   f.set_attr("/", "study", r.study);
-  f.write("/grid/a", r.grid_a, {na});
-  f.write("/grid/b", r.grid_b, {nb});
+  if (r.axes.empty() || !r.grid_a.empty() || !r.grid_b.empty()) {
+    f.write("/grid/a", r.grid_a, {r.grid_a.size()});
+    f.write("/grid/b", r.grid_b, {r.grid_b.size()});
+  }
   f.write("/steps", r.steps, {ns});
   f.write("/t", r.t, {ns});
   f.set_attr("/", "dt", r.dt);
   f.set_attr("/", "reference_member", r.reference_member);
-  const std::vector<hsize_t> dims{ns, na, nb};
   f.write("/frob", r.frob, dims);
   f.write("/frob_A", r.frob_A, dims);
   f.write("/norm_b", r.norm_b, dims);
@@ -75,7 +101,9 @@ void write_study_summary(File& f, const StudySummaryRecord& r) {
     f.write("/map/" + t.name + "/degree", t.degree, dims);
     f.write("/status/" + t.name, status_codes(t.status), dims);
     f.set_attr("/status/" + t.name, "codes", status_codes_legend());
-    f.write("/selection/" + t.name, t.selection, {ns, na, nb, 3});
+    std::vector<hsize_t> sel = dims;
+    sel.push_back(3);
+    f.write("/selection/" + t.name, t.selection, sel);
   }
   nlohmann::json members = nlohmann::json::object();
   for (const auto& [name, detail] : r.members) members[name] = nlohmann::json::parse(study_member_detail_json(detail));
@@ -100,6 +128,22 @@ void write_study_summary(File& f, const StudySummaryRecord& r) {
   }
   f.set_attr("/", "member_run_hashes", hashes_json(r.member_run_hashes));
   f.set_attr("/", "member_analysis_hashes", hashes_json(r.member_analysis_hashes));
+  if (!r.axes.empty()) {
+    nlohmann::json keys = nlohmann::json::array(), names = nlohmann::json::array();
+    for (const StudySummaryAxis& a : r.axes) keys.push_back(a.key);
+    for (const std::string& n : r.member_names) names.push_back(n);
+    f.create_group("/grid/axes");
+    f.set_attr("/grid/axes", "keys", keys.dump());
+    f.set_attr("/grid/axes", "combine", r.combine);
+    f.set_attr("/grid/axes", "members", names.dump());
+    for (size_t i = 0; i < r.axes.size(); ++i) {
+      const std::string d = "/grid/axes/" + std::to_string(i);
+      f.write(d, r.axes[i].values, {r.axes[i].values.size()});
+      f.set_attr(d, "key", r.axes[i].key);
+    }
+    f.write("/grid/member_dt", r.member_dt, {nm});
+    f.write("/grid/member_steps", r.member_steps, {nm, ns});
+  }
 }
 
 StudySummaryRecord read_study_summary(const File& f) {
@@ -113,10 +157,53 @@ StudySummaryRecord read_study_summary(const File& f) {
   r.study = f.attr_string("/", "study");
   r.dt = f.attr_double("/", "dt");
   r.reference_member = f.attr_int("/", "reference_member");
-  r.grid_a = f.read_double("/grid/a");
-  r.grid_b = f.read_double("/grid/b");
+  if (f.exists("/grid/a")) r.grid_a = f.read_double("/grid/a");
+  if (f.exists("/grid/b")) r.grid_b = f.read_double("/grid/b");
   r.steps = f.read_int64("/steps");
-  const size_t ns = r.steps.size(), cells = ns * r.grid_a.size() * r.grid_b.size();
+  const size_t ns = r.steps.size();
+  if (f.exists("/grid/axes")) {
+    const auto list = [&](const std::string& attr) {
+      const std::string where = file + ": /grid/axes@" + attr;
+      nlohmann::json j;
+      try {
+        j = nlohmann::json::parse(f.attr_string("/grid/axes", attr));
+      } catch (const nlohmann::json::exception& e) {
+        throw DataError("h5-schema", where + " is not JSON (" + e.what() + ")");
+      }
+      if (!j.is_array()) throw DataError("h5-schema", where + " must be a JSON list");
+      std::vector<std::string> out;
+      for (const auto& v : j) {
+        if (!v.is_string()) throw DataError("h5-schema", where + " must be a list of strings");
+        out.push_back(v.get<std::string>());
+      }
+      return out;
+    };
+    const std::vector<std::string> keys = list("keys");
+    r.combine = f.attr_string("/grid/axes", "combine");
+    if (r.combine != "product" && r.combine != "zip")
+      throw DataError("h5-schema", file + ": /grid/axes@combine is '" + r.combine + "', not product or zip");
+    r.member_names = list("members");
+    for (size_t i = 0; i < keys.size(); ++i) {
+      const std::string d = "/grid/axes/" + std::to_string(i);
+      StudySummaryAxis a{f.attr_string(d, "key"), f.read_double(d)};
+      if (a.key != keys[i])
+        throw DataError("h5-schema",
+                        file + ": " + d + "@key is '" + a.key + "', /grid/axes@keys says '" + keys[i] + "'");
+      r.axes.push_back(std::move(a));
+    }
+    if (r.axes.empty()) throw DataError("h5-schema", file + ": /grid/axes lists no axis");
+  } else if (!f.exists("/grid/a") || !f.exists("/grid/b")) {
+    throw DataError("h5-schema", file + ": neither /grid/axes nor /grid/a and /grid/b; is this a study summary?");
+  }
+  size_t cells = 1;
+  for (hsize_t d : summary_grid_dims(r)) cells *= d;
+  if (!r.axes.empty()) {
+    const size_t nm = ns ? cells / ns : 0;
+    r.member_dt = read_double_n(f, "/grid/member_dt", nm);
+    r.member_steps = f.read_int64("/grid/member_steps");
+    if (r.member_steps.size() != nm * ns || r.member_names.size() != nm)
+      throw DataError("h5-schema", file + ": /grid/member_steps or /grid/axes@members is not one entry per member");
+  }
   r.t = read_double_n(f, "/t", ns);
   r.frob = read_double_n(f, "/frob", cells);
   r.frob_A = read_double_n(f, "/frob_A", cells);

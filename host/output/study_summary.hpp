@@ -3,10 +3,19 @@
 // analysis (host/output/study_member.hpp) gathered on the (step, a, b) grid, plus the figure
 // data of scripts/plot_study.py.
 //
-// Layout (grids float64 [ns, na, nb] row-major, NaN where a member is missing):
+// Layout (grids float64 [ns, na, nb] row-major for the (a, b) study; for any other grid
+// [ns, n1, n2, ...] over its axes (product) or [ns, members] (zip); NaN where a member is
+// missing):
 //   provenance attributes and /config/{toml,json} (host/output/schema.hpp); /@study (string),
 //   /@dt (float64), /@reference_member (int64: the member index of a = b = 1)
-//   /grid/a float64 [na], /grid/b float64 [nb], /steps int64 [ns], /t float64 [ns] (= step * dt)
+//   /grid/a float64 [na], /grid/b float64 [nb] (the (a, b) study only), /steps int64 [ns],
+//   /t float64 [ns] (= step * dt; the reference member's)
+//   /grid/axes             group, @keys (JSON list of the axis keys in axis order), @combine
+//                          ("product" | "zip"), @members (JSON list of the member names in index
+//                          order); /grid/axes/<i> float64 [n_i], @key
+//   /grid/member_dt float64 [members], /grid/member_steps int64 [members, ns]: each member's
+//                          time step and snapshot steps (they differ from the reference's when an
+//                          axis changes dt and the snapshots are given as t)
 //   /frob, /frob_A, /norm_b, /gi
 //   per texture T: /corr/T/{plain,area}, /corr_reverse/T/{plain,area},
 //                  /map/T/{flipped_area_fraction,degree}, /status/T int32 [ns, na, nb]
@@ -46,6 +55,13 @@ struct StudySummaryMemberSurface {
   bool operator==(const StudySummaryMemberSurface&) const = default;
 };
 
+/// One axis of the grid (/grid/axes/<i>).
+struct StudySummaryAxis {
+  std::string key;  ///< "a", "b" or a model key "section.key"
+  std::vector<double> values;
+  bool operator==(const StudySummaryAxis&) const = default;
+};
+
 struct StudySummaryRecord {
   // provenance (written by host/output/schema.hpp; read back: command_line and omp_threads)
   std::string command_line;
@@ -54,10 +70,16 @@ struct StudySummaryRecord {
   std::string study;  ///< [study] name
   double dt = 0;
   std::int64_t reference_member = 0;
-  std::vector<double> grid_a, grid_b;
+  std::vector<double> grid_a, grid_b;  ///< the (a, b) study's axes (empty for any other grid)
+  /// Every axis in order; empty: the grid is grid_a x grid_b and /grid/axes is not written.
+  std::vector<StudySummaryAxis> axes;
+  std::string combine = "product";         ///< "product" or "zip"
+  std::vector<std::string> member_names;   ///< index order (@members of /grid/axes)
+  std::vector<double> member_dt;           ///< [members] (written with the axes)
+  std::vector<std::int64_t> member_steps;  ///< [members, ns]
   std::vector<std::int64_t> steps;
   std::vector<double> t;
-  std::vector<double> frob, frob_A, norm_b, gi;  ///< [ns, na, nb]
+  std::vector<double> frob, frob_A, norm_b, gi;  ///< [ns, grid shape...] (grid_shape)
   std::vector<StudySummaryTexture> textures;     ///< in the configuration's order
   /// Each member's details (written as one JSON object keyed by name; read back in name order).
   std::vector<std::pair<std::string, std::vector<StudyMemberDetail>>> members;
@@ -73,8 +95,12 @@ struct StudySummaryRecord {
   bool operator==(const StudySummaryRecord&) const = default;
 };
 
+/// The dimensions of the per-member arrays: {ns, na, nb} without axes, else {ns, n1, n2, ...}
+/// (product) or {ns, members} (zip).
+std::vector<hsize_t> summary_grid_dims(const StudySummaryRecord& r);
+
 /// Writes the layout above into a new file (not committed). std::invalid_argument when a grid's
-/// size is not ns * na * nb.
+/// size is not the product of summary_grid_dims.
 void write_study_summary(File& f, const StudySummaryRecord& r);
 /// Reads a complete summary (DataError naming the file and object when a part is missing or has
 /// the wrong shape).

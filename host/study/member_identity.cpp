@@ -3,10 +3,13 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include "host/core/error.hpp"
 #include "host/output/schema.hpp"
+#include "host/sim/sim_config.hpp"
 
 namespace cf {
 namespace fs = std::filesystem;
@@ -41,9 +44,46 @@ bool member_matches(const fs::path& file, const std::string& expected_hash, std:
   }
 }
 
-RunIdentity member_run_identity(const TetMesh& mesh, const Normalization& norm, const SimConfig& sim, const Member& m,
-                                long long steps, const std::vector<long long>& snapshot_steps) {
-  return run_identity(mesh, norm, sim, m.a, m.b, steps, snapshot_steps, false);
+std::vector<MemberRun> plan_member_runs(const StudyConfig& cfg, const std::vector<Member>& members,
+                                        const SimConfig& sim, double dt, long long steps,
+                                        const std::vector<long long>& snapshot_steps) {
+  std::vector<MemberRun> runs;
+  runs.reserve(members.size());
+  for (const Member& m : members) {
+    MemberRun r{sim, dt, steps, snapshot_steps};
+    if (!m.params.empty()) {
+      // Shortest round-trip text: the key gets the axis value bit for bit.
+      for (const auto& [key, v] : m.params) apply_config_assignment(fmt::format("{}={}", key, v), r.sim);
+      r.dt = r.sim.solver.time_step();
+    }
+    if (r.dt != dt && !cfg.snapshot_t.empty()) {
+      std::vector<long long> req = cfg.snapshot_steps;
+      for (double t : cfg.snapshot_t) {
+        const double s = t / r.dt;
+        if (!(s <= kMaxSteps))
+          throw UsageError(
+              fmt::format("{}: member {} ({}): t = {:g} is {:.3g} steps of its dt = {:.6g}, more than "
+                          "{:g}; it would never finish",
+                          cfg.snapshots_where.empty() ? cfg.source + ": [snapshots]" : cfg.snapshots_where, m.index,
+                          m.name(), t, s, r.dt, kMaxSteps));
+        req.push_back(std::llround(s));
+      }
+      r.steps = *std::max_element(req.begin(), req.end());
+      r.snapshot_steps = resolve_snapshot_steps(req, r.steps);
+      if (r.snapshot_steps.size() != snapshot_steps.size())
+        throw UsageError(
+            fmt::format("{}: member {} ({}) with dt = {:.6g} has {} distinct snapshot steps, the study "
+                        "{}: two snapshot times fall on one of its steps; space the times further",
+                        cfg.snapshots_where.empty() ? cfg.source + ": [snapshots]" : cfg.snapshots_where, m.index,
+                        m.name(), r.dt, r.snapshot_steps.size(), snapshot_steps.size()));
+    }
+    runs.push_back(std::move(r));
+  }
+  return runs;
+}
+
+RunIdentity member_run_identity(const TetMesh& mesh, const Normalization& norm, const MemberRun& r, const Member& m) {
+  return run_identity(mesh, norm, r.sim, m.a, m.b, r.steps, r.snapshot_steps, false);
 }
 
 std::string member_analysis_hash(const std::string& member_hash, const std::string& reference_hash,

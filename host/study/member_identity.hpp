@@ -17,6 +17,7 @@
 #include "host/sim/run_identity.hpp"
 #include "host/sim/simulation.hpp"
 #include "host/study/grid.hpp"
+#include "host/study/study_config.hpp"
 
 namespace cf {
 
@@ -27,14 +28,32 @@ namespace cf {
 bool member_matches(const std::filesystem::path& file, const std::string& expected_hash, std::string* why = nullptr,
                     const RunIdentity* expected = nullptr);
 
-/// The identity of member (a, b) of a study prepared as (mesh, norm, sim, steps, snapshot_steps):
-/// run_identity of the RunSpec the study's run_member builds (snapshot_nodes off).
-RunIdentity member_run_identity(const TetMesh& mesh, const Normalization& norm, const SimConfig& sim, const Member& m,
-                                long long steps, const std::vector<long long>& snapshot_steps);
-/// For the study's Prepared (fields mesh, norm, sim, steps, snapshot_steps).
+/// What one member simulates: the study's resolved model config with the member's model keys
+/// applied (host/sim/sim_config.hpp, as `--set key=value`), its time step and steps. Members
+/// without model keys (the (a, b) study) share the study's. A member whose keys change dt
+/// (mechanics.K, rho, a, dt_factor, dt) takes the snapshots given as t at its own steps (the
+/// same model times); given as steps, at the same steps.
+struct MemberRun {
+  SimConfig sim;
+  double dt = 0;
+  long long steps = 0;
+  std::vector<long long> snapshot_steps;  ///< resolved, includes 0 and steps
+};
+
+/// Every member's run (index = member index) from the study's resolved model (sim, dt, steps,
+/// snapshot_steps). UsageError naming the member when its snapshots would never finish or two
+/// snapshot times fall on one of its steps.
+std::vector<MemberRun> plan_member_runs(const StudyConfig& cfg, const std::vector<Member>& members,
+                                        const SimConfig& sim, double dt, long long steps,
+                                        const std::vector<long long>& snapshot_steps);
+
+/// The identity of member m of a study prepared as (mesh, norm) with the run `r`: run_identity
+/// of the RunSpec the study's run_member builds (snapshot_nodes off).
+RunIdentity member_run_identity(const TetMesh& mesh, const Normalization& norm, const MemberRun& r, const Member& m);
+/// For the study's Prepared (fields mesh, norm, runs: one MemberRun per member index).
 template <class Prepared>
 RunIdentity member_run_identity(const Prepared& p, const Member& m) {
-  return member_run_identity(p.mesh, p.norm, p.sim, m, p.steps, p.snapshot_steps);
+  return member_run_identity(p.mesh, p.norm, p.runs.at(static_cast<size_t>(m.index)), m);
 }
 template <class Prepared>
 std::string member_run_hash(const Prepared& p, const Member& m) {

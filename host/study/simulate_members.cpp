@@ -77,6 +77,7 @@ StudyPrepared prepare_study(const StudyConfig& cfg, bool quiet) {
   p.steps = *std::max_element(req.begin(), req.end());
   if (p.steps <= 0) throw UsageError(cfg.source + ": [snapshots]: the last snapshot must be after step 0");
   p.snapshot_steps = resolve_snapshot_steps(req, p.steps);
+  p.runs = plan_member_runs(cfg, cfg.grid.members(), p.sim, p.dt, p.steps, p.snapshot_steps);
   return p;
 }
 
@@ -90,15 +91,16 @@ void simulate_member(const StudyConfig& cfg, const StudyPrepared& p, const Membe
     return;
   }
   if (!why.empty()) spdlog::warn("study: member {} ({}): {}; recomputed", m.index, m.name(), why);
+  const MemberRun& run = p.runs.at(static_cast<size_t>(m.index));
   RunSpec spec;
   spec.mesh = p.mesh;
   spec.norm = p.norm;
-  spec.cfg = p.sim;
+  spec.cfg = run.sim;
   spec.config_toml = cfg.toml_text;
   spec.perturb_a = m.a;
   spec.perturb_b = m.b;
-  spec.steps = p.steps;
-  spec.snapshot_steps = p.snapshot_steps;
+  spec.steps = run.steps;
+  spec.snapshot_steps = run.snapshot_steps;
   spec.out = out;
   spec.checkpoint_every = cfg.checkpoint_every;
   spec.checkpoint_seconds = cfg.checkpoint_seconds;

@@ -6,6 +6,7 @@
 #include "host/mesh/tet_mesh.hpp"
 #include "host/sim/run.hpp"
 #include "host/study/local_jobs.hpp"
+#include "host/study/member_identity.hpp"
 #include "host/study/study.hpp"
 
 namespace cf {
@@ -19,6 +20,7 @@ struct StudyPrepared {
   long long steps = 0;
   std::vector<long long> snapshot_steps;  ///< resolved, includes 0 and steps
   RunMemoryEstimate run_memory;           ///< one member run (checked here, caps --jobs)
+  std::vector<MemberRun> runs;            ///< per member index: its model config, dt and steps
 };
 
 /// Creates <out>/members, removes stale temporaries, generates the reference mesh once into

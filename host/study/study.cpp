@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+
 #include "host/core/atomic_file.hpp"
 #include "host/core/error.hpp"
 #include "host/core/progress.hpp"
@@ -39,7 +41,9 @@ fs::path run_study(const StudyConfig& cfg, const StudyOptions& opt) {
     so.cpus_per_task = sc.cpus_per_task;
     so.extra = sc.extra;
     const double rate = sc.tet_steps_per_cpu_second > 0 ? sc.tet_steps_per_cpu_second : kTetStepsPerCpuSecond;
-    const double tet_steps = static_cast<double>(p.steps) * static_cast<double>(p.mesh.num_tets());
+    long long steps = p.steps;  // the longest member (an axis may change dt)
+    for (const MemberRun& r : p.runs) steps = std::max(steps, r.steps);
+    const double tet_steps = static_cast<double>(steps) * static_cast<double>(p.mesh.num_tets());
     so.time_limit = sc.time.empty() ? slurm_time_for(tet_steps, rate, sc.cpus_per_task) : sc.time;
     so.mem_per_task = sc.mem.empty() ? slurm_memory_for(static_cast<double>(p.run_memory.total())) : sc.mem;
     if (!opt.quiet)

@@ -45,10 +45,9 @@ std::vector<double> flat(const M& x) {
 h5::StudySummaryTexture summary_texture(const StudyConfig& cfg, const std::string& tn,
                                         const std::vector<Member>& members,
                                         const std::vector<h5::StudyMemberRecord>& recs, size_t ns) {
-  const size_t na = cfg.grid.a.values.size(), nb = cfg.grid.b.values.size(), cells = ns * na * nb;
-  auto cell = [&](const Member& m, size_t s) {
-    return (s * na + static_cast<size_t>(m.ia)) * nb + static_cast<size_t>(m.ib);
-  };
+  const size_t nm = members.size(), cells = ns * nm;
+  // Row-major over (step, axes...): the member index is row-major over the axes.
+  auto cell = [&](const Member& m, size_t s) { return s * nm + static_cast<size_t>(m.index); };
   std::vector<const h5::StudyMemberTexture*> tex;
   for (size_t i = 0; i < members.size(); ++i) {
     const auto& ts = recs[i].textures;
@@ -96,10 +95,13 @@ ComparisonStatus comparison_status(const analysis::CompareResult& r) {
 
 bool render_member(const StudyConfig& cfg, const Member& m) {
   if (!cfg.render) return false;
-  auto pick = [](const std::vector<double>& v, double x) {
-    return x == v.front() || x == v.back() || std::abs(x - 1.0) < 1e-12;
+  auto pick = [](const std::vector<double>& v, double x, double ref) {
+    return x == v.front() || x == v.back() || std::abs(x - ref) < 1e-12 * std::max(1.0, std::abs(ref));
   };
-  return pick(cfg.grid.a.values, m.a) && pick(cfg.grid.b.values, m.b);
+  const std::vector<GridAxis> axes = cfg.grid.all_axes();
+  for (size_t i = 0; i < axes.size(); ++i)
+    if (!pick(axes[i].values, m.values[i], cfg.grid.reference.empty() ? 1.0 : cfg.grid.reference[i])) return false;
+  return true;
 }
 
 h5::StudyMemberRecord analyse_member(const StudyConfig& cfg, const StudyPrepared& p, const Member& m, const Member& ref,
@@ -107,7 +109,15 @@ h5::StudyMemberRecord analyse_member(const StudyConfig& cfg, const StudyPrepared
   auto R = h5::File::open_read(member_result_path(cfg.out_dir, ref));
   auto F = h5::File::open_read(member_result_path(cfg.out_dir, m));
   const MatX3i tri = h5::read_surface_group(R).triangles_local;
-  const auto& steps = p.snapshot_steps;
+  // Snapshot s of the member against snapshot s of the reference: the same step, or the same
+  // model time when an axis changes dt (host/study/member_identity.hpp, MemberRun).
+  const auto& steps = p.runs.at(static_cast<size_t>(m.index)).snapshot_steps;
+  const auto& ref_steps = p.runs.at(static_cast<size_t>(ref.index)).snapshot_steps;
+  if (ref_steps.size() != steps.size())
+    throw DataError("stale-member", fmt::format("member {} ({}) has {} snapshots, the reference {}", m.index, m.name(),
+                                                steps.size(), ref_steps.size()));
+  // The reference is mapped back by its own M_ab^-1 when it is not a = b = 1.
+  const bool ref_unperturbed = ref.a == 1.0 && ref.b == 1.0;
   const size_t nt = cfg.textures.size();
   h5::StudyMemberRecord a;
   a.a = m.a;
@@ -118,14 +128,15 @@ h5::StudyMemberRecord analyse_member(const StudyConfig& cfg, const StudyPrepared
   const auto R0 = h5::read_snapshot(R, 0, false), F0 = h5::read_snapshot(F, 0, false);
   const analysis::AffineFit fit0 = analysis::fit_affine(R0.surface_positions, F0.surface_positions);
   for (size_t s = 0; s < steps.size(); ++s) {
-    const auto rs = h5::read_snapshot(R, steps[s], false), ms = h5::read_snapshot(F, steps[s], false);
+    const auto rs = h5::read_snapshot(R, ref_steps[s], false), ms = h5::read_snapshot(F, steps[s], false);
     const analysis::AffineDrift d =
         analysis::affine_drift(analysis::fit_affine(rs.surface_positions, ms.surface_positions), fit0);
     a.frob.push_back(d.frob_M);
     a.frob_A.push_back(d.frob_A);
     a.norm_b.push_back(d.norm_b);
     a.gi.push_back(ms.gi);
-    SurfaceMesh SA{rs.surface_positions, tri, "reference step " + std::to_string(steps[s])};
+    SurfaceMesh SA{ref_unperturbed ? rs.surface_positions : map_back(rs.surface_positions, ref), tri,
+                   "reference step " + std::to_string(ref_steps[s])};
     SurfaceMesh SB{map_back(ms.surface_positions, m), tri, m.name() + " step " + std::to_string(steps[s])};
     for (size_t k = 0; k < nt; ++k) {
       h5::StudyMemberTexture& t = a.textures[k];
@@ -196,20 +207,31 @@ void analyse_member_cached(const StudyConfig& cfg, const StudyPrepared& p, const
 
 h5::StudySummaryRecord gather_summary(const StudyConfig& cfg, const StudyPrepared& p,
                                       const std::vector<Member>& members, const Member& ref) {
-  const size_t na = cfg.grid.a.values.size(), nb = cfg.grid.b.values.size(), ns = p.snapshot_steps.size();
-  const size_t cells = ns * na * nb;
+  const MemberRun& ref_run = p.runs.at(static_cast<size_t>(ref.index));
+  const size_t nm = members.size(), ns = ref_run.snapshot_steps.size();
+  const size_t cells = ns * nm;
   h5::StudySummaryRecord S;
   S.command_line = "cortexfold study " + cfg.source;
   S.omp_threads = omp_get_max_threads();
   S.config_toml = cfg.toml_text;
   S.config_json = sim_config_to_json(p.sim);
   S.study = cfg.name;
-  S.grid_a = cfg.grid.a.values;
-  S.grid_b = cfg.grid.b.values;
-  S.steps.assign(p.snapshot_steps.begin(), p.snapshot_steps.end());
-  for (std::int64_t s : S.steps) S.t.push_back(static_cast<double>(s) * p.dt);
-  S.dt = p.dt;
+  if (cfg.grid.is_ab()) {
+    S.grid_a = cfg.grid.a.values;
+    S.grid_b = cfg.grid.b.values;
+  }
+  for (const GridAxis& a : cfg.grid.all_axes()) S.axes.push_back({a.key, a.values});
+  S.combine = to_string(cfg.grid.combine);
+  S.steps.assign(ref_run.snapshot_steps.begin(), ref_run.snapshot_steps.end());
+  for (std::int64_t s : S.steps) S.t.push_back(static_cast<double>(s) * ref_run.dt);
+  S.dt = ref_run.dt;
   S.reference_member = ref.index;
+  for (const Member& m : members) {
+    const MemberRun& r = p.runs.at(static_cast<size_t>(m.index));
+    S.member_names.push_back(m.name());
+    S.member_dt.push_back(r.dt);
+    S.member_steps.insert(S.member_steps.end(), r.snapshot_steps.begin(), r.snapshot_steps.end());
+  }
 
   std::vector<h5::StudyMemberRecord> recs;
   for (const Member& m : members) {
@@ -219,14 +241,13 @@ h5::StudySummaryRecord gather_summary(const StudyConfig& cfg, const StudyPrepare
     } catch (const DataError& e) {
       rethrow_naming(e, m);
     }
-    if (recs.back().steps != S.steps)
+    const auto& own = p.runs.at(static_cast<size_t>(m.index)).snapshot_steps;
+    if (recs.back().steps != std::vector<std::int64_t>(own.begin(), own.end()))
       throw DataError("stale-member", fmt::format("{}: member {} ({}) was analysed at other snapshot steps than this "
                                                   "study's; delete the file to recompute it",
                                                   path.string(), m.index, m.name()));
   }
-  auto cell = [&](const Member& m, size_t s) {
-    return (s * na + static_cast<size_t>(m.ia)) * nb + static_cast<size_t>(m.ib);
-  };
+  auto cell = [&](const Member& m, size_t s) { return s * nm + static_cast<size_t>(m.index); };
   auto grid_of = [&](auto pick) {
     std::vector<double> g(cells, NAN);
     for (size_t i = 0; i < members.size(); ++i) {
@@ -246,7 +267,7 @@ h5::StudySummaryRecord gather_summary(const StudyConfig& cfg, const StudyPrepare
   auto R = h5::File::open_read(member_result_path(cfg.out_dir, ref));
   const MatX3i tri = h5::read_surface_group(R).triangles_local;
   S.triangles.assign(tri.data(), tri.data() + tri.size());
-  S.render_step = p.snapshot_steps.back();
+  S.render_step = ref_run.snapshot_steps.back();
   for (size_t i = 0; i < members.size(); ++i) {
     if (!recs[i].render) continue;
     S.render_members.push_back(

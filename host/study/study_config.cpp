@@ -3,8 +3,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "host/core/error.hpp"
@@ -151,8 +154,12 @@ void read_mesh_section(StrictTable& top, StudyConfig& c, const fs::path& base_di
     throw UsageError(c.source + ": [mesh] needs path = \"...\" or [mesh.generate]");
 }
 
-void read_grid_section(StrictTable& top, StudyConfig& c) {
-  StrictTable grid = top.sub("grid");
+void read_ab_grid(StrictTable& grid, StudyConfig& c) {
+  for (const char* k : {"combine", "reference"})
+    if (grid.has(k))
+      throw UsageError(grid.where(k) +
+                       ": needs the axes as [[grid.axis]] tables (with grid.a / grid.b the grid is "
+                       "the product of a and b and the reference a = b = 1)");
   c.grid.a = read_axis(grid, "a");
   c.grid.b = read_axis(grid, "b");
   try {
@@ -165,7 +172,274 @@ void read_grid_section(StrictTable& top, StudyConfig& c) {
     throw UsageError(grid.where(grid.has(axis + "_values") ? axis + "_values" : axis) + ": " + e.what());
   }
   check_third_axis(grid, c.grid);
+}
+
+// Levenshtein distance (insert, delete, substitute: cost 1 each), for "did you mean".
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diag = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      const bool same =
+          std::tolower(static_cast<unsigned char>(a[i - 1])) == std::tolower(static_cast<unsigned char>(b[j - 1]));
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (same ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string closest_key(const std::string& word, const std::vector<std::string>& names) {
+  std::string best;
+  size_t best_d = std::string::npos;
+  for (const std::string& n : names)
+    if (const size_t d = edit_distance(word, n); d < best_d) {
+      best_d = d;
+      best = n;
+    }
+  return best;
+}
+
+// The base config's value of every number key of the model (section.key -> value, integer keys
+// flagged): the default reference of a model-key axis and the check that a key is a number.
+struct ModelNumber {
+  double value = 0;
+  bool integer = false;
+};
+std::map<std::string, ModelNumber> model_numbers(const SimConfig& sim) {
+  // sim_config_to_json leaves out the Mooney-Rivlin keys of a neo-Hookean run; with the law
+  // switched on a copy every key is listed (the law changes no other key's value).
+  SimConfig all = sim;
+  apply_config_assignment("mechanics.law=mooney-rivlin", all);
+  std::map<std::string, ModelNumber> out;
+  const auto j = nlohmann::json::parse(sim_config_to_json(all));
+  for (const auto& [section, keys] : j.items()) {
+    if (section == "derived") continue;
+    for (const auto& [key, v] : keys.items())
+      if (v.is_number_float() || v.is_number_integer())
+        out[section + "." + key] = {v.get<double>(), v.is_number_integer()};
+  }
+  return out;
+}
+
+// One value of a model-key axis applied to `sim` (validated as simulate validates its config).
+void apply_axis_value(SimConfig& sim, const std::string& key, double v) {
+  apply_config_assignment(fmt::format("{}={}", key, v), sim);
+}
+
+GridAxis read_grid_axis(const toml::node& node, size_t i, const StudyConfig& c,
+                        const std::map<std::string, ModelNumber>& numbers) {
+  const std::string name = fmt::format("grid.axis[{}]", i);
+  const toml::table* t = node.as_table();
+  if (!t)
+    throw UsageError(fmt::format("{}:{}: {}: expected a table [[grid.axis]] with key and values or range", c.source,
+                                 node.source().begin.line, name));
+  StrictTable ax(*t, c.source, name);
+  GridAxis a;
+  ax.get("key", a.key);
+  if (a.key.empty())
+    throw UsageError(
+        ax.where(ax.has("key") ? "key" : "values") +
+        (ax.has("key") ? ": must not be empty" : ": the axis needs key = \"section.key\", \"a\" or \"b\""));
+  if (a.key == "perturbation.a") a.key = "a";
+  if (a.key == "perturbation.b") a.key = "b";
+  if (a.key == "perturbation" || a.key == "ab")
+    throw UsageError(ax.where("key") +
+                     ": the perturbation M_ab is two axes: key = \"a\" and key = \"b\" (combine = \"zip\" pairs "
+                     "them value by value)");
+  const bool perturbation = a.perturbation();
+  const auto num = numbers.find(a.key);
+  if (!perturbation && num == numbers.end()) {
+    std::vector<std::string> keys = sim_config_keys();
+    const bool known = std::find(keys.begin(), keys.end(), a.key) != keys.end();
+    if (known)
+      throw UsageError(
+          fmt::format("{}: '{}' is not a number key (true/false or a name): a grid axis sweeps numbers; "
+                      "run one study per setting",
+                      ax.where("key"), a.key));
+    std::vector<std::string> candidates;
+    for (const auto& [k, v] : numbers) candidates.push_back(k);
+    candidates.push_back("a");
+    candidates.push_back("b");
+    throw UsageError(
+        fmt::format("{}: unknown key '{}'; did you mean '{}'? (an axis is a model key section.key as "
+                    "simulate's config has it, or the perturbation \"a\" or \"b\")",
+                    ax.where("key"), a.key, closest_key(a.key, candidates)));
+  }
+  std::vector<double> values, range;
+  auto finite = [](double x) { return std::isfinite(x) ? "" : "must be finite"; };
+  ax.get("values", values, finite);
+  ax.get("range", range, finite);
+  if (ax.has("values") == ax.has("range"))
+    throw UsageError(ax.where(ax.has("values") ? "range" : "key") +
+                     ": give the axis values = [v1, v2, ...] or range = [start, stop, step] (one of them)");
+  const std::string vkey = ax.has("values") ? "values" : "range";
+  if (ax.has("range")) {
+    if (range.size() != 3) throw UsageError(ax.where("range") + ": expected [start, stop, step]");
+    try {
+      values = AxisRange::from_range(range[0], range[1], range[2], perturbation).values;
+    } catch (const UsageError& e) {
+      throw UsageError(ax.where("range") + ": " + e.what());
+    }
+  }
+  if (values.empty()) throw UsageError(ax.where(vkey) + ": the axis has no values");
+  for (size_t p = 0; p < values.size(); ++p)
+    for (size_t q = 0; q < p; ++q)
+      if (values[p] == values[q])
+        throw UsageError(fmt::format("{}: {:g} appears twice (members would repeat)", ax.where(vkey), values[p]));
+  ax.finish();
+  for (double x : values) {
+    if (perturbation) {
+      if (x < kGridMin || x > kGridMax)
+        throw UsageError(
+            fmt::format("{}: {} = {:.6g} is outside [{:g}, {:g}]: M_ab = diag(a, b, 1/(ab)) scales the "
+                        "mesh axes, and the study compares small perturbations of the reference",
+                        ax.where(vkey), a.key, x, kGridMin, kGridMax));
+      continue;
+    }
+    if (num->second.integer && x != std::round(x))
+      throw UsageError(fmt::format("{}: {} is an integer key; {:g} is not an integer", ax.where(vkey), a.key, x));
+    SimConfig probe = c.sim;
+    try {
+      apply_axis_value(probe, a.key, x);
+    } catch (const UsageError& e) {
+      throw UsageError(
+          fmt::format("{}: {} = {} is refused by the model config ({})", ax.where(vkey), a.key, x, e.what()));
+    }
+  }
+  a.values = std::move(values);
+  return a;
+}
+
+// [grid.reference]: "section.key" = value (quoted, or as nested tables) for some axes.
+void read_grid_reference(const toml::table& t, const std::string& prefix, const StudyConfig& c,
+                         std::map<std::string, std::pair<double, std::string>>& out) {
+  for (const auto& [k, v] : t) {
+    const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    const std::string where = fmt::format("{}:{}: grid.reference.\"{}\"", c.source, v.source().begin.line, key);
+    if (const toml::table* sub = v.as_table()) {
+      read_grid_reference(*sub, key, c, out);
+      continue;
+    }
+    const std::optional<double> d = v.value<double>();
+    if (!d || !std::isfinite(*d)) throw UsageError(where + ": expected a number (the reference member's value)");
+    out[key == "perturbation.a" ? "a" : key == "perturbation.b" ? "b" : key] = {*d, where};
+  }
+}
+
+void read_axes_grid(StrictTable& grid, const toml::array& arr, const toml::table* reference, StudyConfig& c) {
+  for (const char* k : {"a", "b", "a_values", "b_values"})
+    if (grid.has(k))
+      throw UsageError(grid.where(k) +
+                       ": give the grid as [[grid.axis]] tables or as grid.a / grid.b, not both (an "
+                       "axis key = \"a\" is the a of grid.a)");
+  std::string combine = "product";
+  grid.get("combine", combine, {"product", "zip"});
+  c.grid.combine = combine == "zip" ? GridCombine::Zip : GridCombine::Product;
+  const std::map<std::string, ModelNumber> numbers = model_numbers(c.sim);
+  std::vector<int> lines;
+  for (size_t i = 0; i < arr.size(); ++i) {
+    GridAxis a = read_grid_axis(*arr.get(i), i, c, numbers);
+    for (size_t j = 0; j < c.grid.axes.size(); ++j)
+      if (c.grid.axes[j].key == a.key)
+        throw UsageError(
+            fmt::format("{}:{}: grid.axis[{}].key: '{}' is already the key of grid.axis[{}] (line {}); "
+                        "give each key one axis",
+                        c.source, arr.get(i)->source().begin.line, i, a.key, j, lines[j]));
+    lines.push_back(static_cast<int>(arr.get(i)->source().begin.line));
+    c.grid.axes.push_back(std::move(a));
+  }
+  if (c.grid.axes.empty()) throw UsageError(grid.where("axis") + ": the grid needs at least one [[grid.axis]]");
+  if (c.grid.combine == GridCombine::Zip)
+    for (size_t i = 1; i < c.grid.axes.size(); ++i)
+      if (c.grid.axes[i].values.size() != c.grid.axes[0].values.size())
+        throw UsageError(fmt::format(
+            "{}:{}: grid.axis[{}] ({}) has {} values, grid.axis[0] ({}) {}: combine = \"zip\" pairs the axes value "
+            "by value, so every axis needs the same number (or use combine = \"product\")",
+            c.source, lines[i], i, c.grid.axes[i].key, c.grid.axes[i].values.size(), c.grid.axes[0].key,
+            c.grid.axes[0].values.size()));
+  double count = 1;
+  for (size_t n : c.grid.shape()) count *= static_cast<double>(n);
+  if (count > kMaxMembers)
+    throw UsageError(fmt::format("{}: the grid has {:.0f} members, more than {}; narrow the axes", grid.where("axis"),
+                                 count, kMaxMembers));
+  // The reference member: [grid.reference], else the base config's values (a = b = 1).
+  std::map<std::string, std::pair<double, std::string>> ref;
+  if (reference) read_grid_reference(*reference, "", c, ref);
+  for (const auto& [key, vw] : ref)
+    if (std::none_of(c.grid.axes.begin(), c.grid.axes.end(), [&](const GridAxis& a) { return a.key == key; }))
+      throw UsageError(vw.second + ": '" + key + "' is not an axis of the grid (the reference names axis values)");
+  for (const GridAxis& a : c.grid.axes) {
+    const auto it = ref.find(a.key);
+    c.grid.reference.push_back(it != ref.end() ? it->second.first : a.perturbation() ? 1.0 : numbers.at(a.key).value);
+  }
+  if (c.grid.is_ab()) {
+    c.grid.a.values = c.grid.axes[0].values;
+    c.grid.b.values = c.grid.axes[1].values;
+  }
+  try {
+    c.grid.reference_index();
+  } catch (const UsageError& e) {
+    std::string given;
+    for (const auto& [key, vw] : ref) given = vw.second;
+    throw UsageError((given.empty() ? grid.where("axis") + " (the reference is the base config's values)" : given) +
+                     ": " + e.what());
+  }
+  // Every member's model config must pass simulate's checks (keys checked together, e.g.
+  // contact.hs_factor > contact.hc_factor), and M_ab stays within the bounds.
+  for (const Member& m : c.grid.members()) {
+    const double third = 1.0 / (m.a * m.b);
+    if (third < kGridMin || third > kGridMax)
+      throw UsageError(
+          fmt::format("{}: member {} scales the third axis by 1/(ab) = {:.6g}, outside [{:g}, {:g}]; "
+                      "narrow the a and b axes",
+                      grid.where("axis"), m.name(), third, kGridMin, kGridMax));
+    if (m.params.size() < 2) continue;  // one key: checked value by value above
+    SimConfig probe = c.sim;
+    try {
+      for (const auto& [key, v] : m.params) apply_axis_value(probe, key, v);
+    } catch (const UsageError& e) {
+      throw UsageError(fmt::format("{}: member {}: the model config refuses its values together ({})",
+                                   grid.where("axis"), m.name(), e.what()));
+    }
+  }
+}
+
+void read_grid_section(StrictTable& top, const toml::table& root, StudyConfig& c) {
+  top.sub("grid");  // a [grid] that is not a table is refused here
+  // [[grid.axis]] (an array of tables) and [grid.reference] (dotted model keys) are read from
+  // the TOML tree; the rest of [grid] strictly.
+  toml::table g;
+  if (const toml::table* t = root["grid"].as_table()) g = *t;
+  const toml::node* axis = g.get("axis");
+  const toml::array* arr = axis ? axis->as_array() : nullptr;
+  if (axis && !arr)
+    throw UsageError(fmt::format("{}:{}: grid.axis: expected [[grid.axis]] tables (key = ..., values = [...])",
+                                 c.source, axis->source().begin.line));
+  const toml::array axes = arr ? *arr : toml::array{};
+  const toml::node* refn = g.get("reference");
+  if (refn && !refn->as_table())
+    throw UsageError(fmt::format("{}:{}: grid.reference: expected a table [grid.reference] of axis key = value",
+                                 c.source, refn->source().begin.line));
+  const toml::table reference = refn ? *refn->as_table() : toml::table{};
+  if (arr) {
+    g.erase("axis");
+    g.erase("reference");
+  }
+  StrictTable grid(g, c.source, "grid");
+  if (arr)
+    read_axes_grid(grid, axes, refn ? &reference : nullptr, c);
+  else
+    read_ab_grid(grid, c);
   grid.finish();
+}
+
+bool grid_has_axes(const toml::table& root) {
+  const toml::table* g = root["grid"].as_table();
+  return g && g->contains("axis");
 }
 
 void read_snapshots_section(StrictTable& top, StudyConfig& c) {
@@ -250,7 +524,9 @@ StudyConfig parse_study_config(const std::string& text, const std::string& sourc
   StrictTable top(root, source);
   read_study_section(top, c);
   read_mesh_section(top, c, base_dir);
-  read_grid_section(top, c);
+  // [grid] a/b here; [[grid.axis]] after the model sections (its keys are checked against them).
+  const bool axes = grid_has_axes(root);
+  if (!axes) read_grid_section(top, root, c);
   read_snapshots_section(top, c);
   read_analysis_section(top, c);
   read_parallel_section(top, c);
@@ -258,6 +534,7 @@ StudyConfig parse_study_config(const std::string& text, const std::string& sourc
   // The model's sections go to the simulation's own strict parser; top.finish() is not called
   // because those keys are read there (every study section above was finished).
   apply_toml_table(root, source, c.sim, kStudySections);
+  if (axes) read_grid_section(top, root, c);
   return c;
 }
 

@@ -20,6 +20,8 @@ namespace cf {
 /// paper: 0.9..1.1); the run's time step comes from the reference mesh's spacing, and a mesh
 /// squeezed far below it no longer matches the model's element layers through the cortex.
 inline constexpr double kGridMin = 0.5, kGridMax = 2.0;
+/// Most members a grid may have (the product of its axes).
+inline constexpr int kMaxMembers = 100000;
 /// Most steps a member run may take (the last snapshot / dt): beyond, the run would not end in
 /// any useful time, and step counts near 2^63 overflow.
 inline constexpr double kMaxSteps = 1e9;
@@ -48,7 +50,7 @@ struct StudyConfig {
   std::string mesh_path;                  ///< relative paths are relative to the config file
   std::string mesh_path_where;            ///< "file:line: mesh.path" for messages
   std::optional<EllipsoidSpec> generate;  ///< when no path: generated once
-  // [grid]
+  // [grid]: grid.a / grid.b, or [[grid.axis]] tables (docs/configuration.md)
   StudyGrid grid;
   // [snapshots]: steps, or model times t (converted with the run's dt)
   std::vector<long long> snapshot_steps;
@@ -72,14 +74,6 @@ struct StudyConfig {
   SimConfig sim;
   bool render = true;  ///< store the surfaces and eigenfunctions the figures need
 };
-
-/// The embedded default study (a brain-proportioned graded ellipsoid, 3 x 3 grid); its text.
-const char* default_study_toml();
-
-/// Parses and validates a study config (UsageError naming file, line and key).
-StudyConfig parse_study_config(const std::string& toml_text, const std::string& source,
-                               const std::filesystem::path& base_dir);
-StudyConfig load_study_config(const std::string& path);  ///< "" = the embedded default
 
 /// The embedded default study (a brain-proportioned graded ellipsoid, 3 x 3 grid); its text.
 const char* default_study_toml();
