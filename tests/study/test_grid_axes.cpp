@@ -128,12 +128,10 @@ TEST(GridAxes, BadValuesAreRefusedAsSimulateRefusesThem) {
 TEST(GridAxes, ReferenceNotOnTheGridIsRefused) {
   expect_error("[[grid.axis]]\nkey = \"growth.H0\"\nvalues = [0.03, 0.06]\n",
                "the reference member (growth.H0 = 0.042) is not a grid point");
-  expect_error(
-      "[[grid.axis]]\nkey = \"growth.H0\"\nvalues = [0.03, 0.06]\n[grid.reference]\n\"growth.H0\" = 0.05\n",
-      "s.toml:7: grid.reference.\"growth.H0\": the reference member (growth.H0 = 0.05) is not a grid point");
-  expect_error(
-      "[[grid.axis]]\nkey = \"growth.H0\"\nvalues = [0.042]\n[grid.reference]\n\"growth.alpha1\" = 2\n",
-      "'growth.alpha1' is not an axis of the grid");
+  expect_error("[[grid.axis]]\nkey = \"growth.H0\"\nvalues = [0.03, 0.06]\n[grid.reference]\n\"growth.H0\" = 0.05\n",
+               "s.toml:7: grid.reference.\"growth.H0\": the reference member (growth.H0 = 0.05) is not a grid point");
+  expect_error("[[grid.axis]]\nkey = \"growth.H0\"\nvalues = [0.042]\n[grid.reference]\n\"growth.alpha1\" = 2\n",
+               "'growth.alpha1' is not an axis of the grid");
   // zip: each axis holds its reference value, but not at the same position
   expect_error(
       "[grid]\ncombine = \"zip\"\n[[grid.axis]]\nkey = \"growth.H0\"\nvalues = [0.042, 0.05]\n"
