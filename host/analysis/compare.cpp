@@ -56,8 +56,30 @@ SurfaceAnalysis analyze_surface(const SurfaceMesh& s, const CompareOptions& opt,
   r.a2 = mean_curvature_cotangent(s, op, N);
   r.times.textures = sw.lap();
 
-  const Eigen::VectorXd& raw =
-      opt.texture == TextureKind::A1 ? r.a1 : (opt.texture == TextureKind::A1Curvature ? r.a1_curvature : r.a2);
+  // Fold descriptors (host/analysis/descriptors.hpp); SD needs the convex hull.
+  r.curvatures = principal_curvatures(s, N);
+  r.shape_index = shape_index(r.curvatures);
+  r.curvedness = curvedness(r.curvatures);
+  if (opt.global_shape || opt.texture == TextureKind::SulcalDepth) r.sulcal_depth = sulcal_depth(s);
+  r.times.descriptors = sw.lap();
+
+  const Eigen::VectorXd& raw = [&]() -> const Eigen::VectorXd& {
+    switch (opt.texture) {
+      case TextureKind::A1:
+        return r.a1;
+      case TextureKind::A1Curvature:
+        return r.a1_curvature;
+      case TextureKind::A2:
+        return r.a2;
+      case TextureKind::SulcalDepth:
+        return r.sulcal_depth;
+      case TextureKind::ShapeIndex:
+        return r.shape_index;
+      case TextureKind::Curvedness:
+        return r.curvedness;
+    }
+    return r.a2;
+  }();
   SmoothingOptions so;
   so.total_time = smooth_time;
   so.steps = opt.smooth_steps;
@@ -134,6 +156,11 @@ SurfaceAnalysis analyze_surface(const SurfaceMesh& s, const CompareOptions& opt,
     r.gate_passed = map_passes_gate(r.quality, opt.gate);
   }
   r.times.map = sw.lap();
+  // The wavelength needs a spherical map (status NO-MAP without one); on a map that failed the
+  // gate (some flipped triangles) it is computed and flagged GATE instead of OK.
+  r.wavelength = fold_wavelength(r.sphere, s.F, r.a2, r.check.area, opt.wavelength);
+  if (!r.gate_passed && r.wavelength.status == "OK") r.wavelength.status = "GATE";
+  r.times.descriptors += sw.lap();
 
   if (!r.eig.checks_passed)
     r.status = "EIGEN";

@@ -16,6 +16,7 @@
 
 #include "host/analysis/convex_hull.hpp"
 #include "host/analysis/correlation.hpp"
+#include "host/analysis/descriptors.hpp"
 #include "host/analysis/eigensolver.hpp"
 #include "host/analysis/input_check.hpp"
 #include "host/analysis/operators.hpp"
@@ -41,7 +42,8 @@ struct CompareOptions {
   ResampleOptions resample;
   OperatorOptions operators;
   SurfaceCheckOptions check;
-  bool global_shape = true;  ///< compute the convex hull and gyrification index
+  bool global_shape = true;      ///< compute the convex hull and gyrification index (and SD)
+  WavelengthOptions wavelength;  ///< degree range of the fold wavelength (host/analysis/descriptors.hpp)
   /// Run the smoothing chain (+ convex hull) and the eigen chain side by side when >= 2 OpenMP
   /// threads are available and the surface has at most `overlap_max_vertices` vertices (same
   /// bits either way). Side by side, two Cholesky factors are alive at once: measured peak RSS
@@ -54,7 +56,8 @@ struct CompareOptions {
 /// Wall-clock seconds per phase (informational; never asserted). With `overlapped`, smoothing
 /// + shape ran at the same time as eigen (wall time of the pair = the larger of the two).
 struct PhaseTimes {
-  double check = 0, operators = 0, textures = 0, smoothing = 0, eigen = 0, selection = 0, map = 0, shape = 0;
+  double check = 0, operators = 0, textures = 0, descriptors = 0, smoothing = 0, eigen = 0, selection = 0, map = 0,
+         shape = 0;
   bool overlapped = false;
 };
 
@@ -62,11 +65,16 @@ struct SurfaceAnalysis {
   SurfaceCheck check;
   GlobalShape shape;
   index_t clamped_faces = 0;
-  Eigen::VectorXd a1;            ///< #V radians (raw)
-  Eigen::VectorXd a1_curvature;  ///< #V 1/length (raw)
-  Eigen::VectorXd a2;            ///< #V 1/length (raw)
-  Eigen::VectorXd texture;       ///< #V chosen texture after smoothing
-  Eigen::VectorXd vertex_area;   ///< #V lumped areas (weights of the area-weighted Pearson)
+  Eigen::VectorXd a1;              ///< #V radians (raw)
+  Eigen::VectorXd a1_curvature;    ///< #V 1/length (raw)
+  Eigen::VectorXd a2;              ///< #V 1/length (raw)
+  PrincipalCurvatures curvatures;  ///< #V k1 >= k2, 1/length (Rusinkiewicz 2004)
+  Eigen::VectorXd shape_index;     ///< #V SI, dimensionless
+  Eigen::VectorXd curvedness;      ///< #V CV, 1/length
+  Eigen::VectorXd sulcal_depth;    ///< #V SD, length (empty when global_shape is off and SD not chosen)
+  FoldWavelength wavelength;       ///< of A2 on the sphere map (NO-MAP without one, GATE when it failed the gate)
+  Eigen::VectorXd texture;         ///< #V chosen texture after smoothing
+  Eigen::VectorXd vertex_area;     ///< #V lumped areas (weights of the area-weighted Pearson)
   EigenResult eig;
   Selection selection;
   MatX3r sphere;  ///< #V x 3 (empty unless selection OK)

@@ -15,6 +15,8 @@
 //    H = +1/r on a sphere of radius r (positive on convex parts). Dividing by the barycentric
 //    area instead would be 14.6 % off on spheres at every resolution.
 //
+// SD, SI, CV (sulcal depth, shape index, curvedness): host/analysis/descriptors.hpp.
+//
 // The texture choices (TextureKind and kTextures below) are the one list every reader of a
 // texture name uses: `compare --texture`, `analyze --texture`, the study's [analysis] textures
 // (docs/configuration.md lists the same names; tests/study/test_choices.cpp checks it).
@@ -34,6 +36,10 @@ enum class TextureKind {
   A1,           ///< normal-edge angle, radians
   A1Curvature,  ///< 2 sin(A1) / hbar, 1/length
   A2,           ///< cotangent mean curvature with mixed area, 1/length
+  // Fold descriptors (host/analysis/descriptors.hpp):
+  SulcalDepth,  ///< distance to the convex hull's boundary, length, >= 0
+  ShapeIndex,   ///< Koenderink's shape index, dimensionless in [-1, 1]
+  Curvedness,   ///< sqrt((k1^2 + k2^2) / 2), 1/length
 };
 
 struct TextureInfo {
@@ -43,10 +49,13 @@ struct TextureInfo {
   std::string_view description;
 };
 /// Every texture, in the order messages and help list them.
-inline constexpr std::array<TextureInfo, 3> kTextures{{
+inline constexpr std::array<TextureInfo, 6> kTextures{{
     {TextureKind::A1, "A1", "radians", "normal-edge angle (the seed paper's)"},
     {TextureKind::A2, "A2", "1/length", "cotangent mean curvature with Meyer's mixed area"},
     {TextureKind::A1Curvature, "A1curv", "1/length", "2 sin(A1) / mean edge length"},
+    {TextureKind::SulcalDepth, "SD", "length", "sulcal depth, distance to the convex hull"},
+    {TextureKind::ShapeIndex, "SI", "1", "Koenderink shape index, +1 cap, -1 cup"},
+    {TextureKind::Curvedness, "CV", "1/length", "Koenderink curvedness sqrt((k1^2+k2^2)/2)"},
 }};
 // The one default of every reader of a single texture (`compare --texture`, `analyze --texture`,
 // CompareOptions::texture): A1, the seed paper's. A study's [analysis] textures default to A1
@@ -59,7 +68,7 @@ inline std::string to_string(TextureKind t) {
     if (i.kind == t) return std::string(i.name);
   return "?";
 }
-/// "A1, A2, A1curv"
+/// "A1, A2, A1curv, SD, SI, CV"
 inline std::string texture_names() {
   std::string s;
   for (const TextureInfo& i : kTextures) s += (s.empty() ? "" : ", ") + std::string(i.name);
@@ -73,7 +82,7 @@ inline std::string texture_help() {
          std::string(i.unit) + ")";
   return s;
 }
-/// The texture named `name`; UsageError "<where>: texture 'X' is not one of A1, A2, A1curv"
+/// The texture named `name`; UsageError "<where>: texture 'X' is not one of A1, A2, A1curv, ..."
 /// otherwise (`where`: "--texture", or the config's "file:line: analysis.textures").
 inline TextureKind parse_texture(std::string_view name, const std::string& where) {
   for (const TextureInfo& i : kTextures)

@@ -105,6 +105,11 @@ void run(const AnalyzeArgs& a) {
           "step {} (t = {:.4g}): status {}, selection (u{}, u{}, u{}), map flipped {}, degree {:.3f}, GI {:.4f}\n", s,
           snap.t, r.status, r.selection.index[0], r.selection.index[1], r.selection.index[2], r.quality.flipped,
           r.quality.degree, r.shape.gyrification_index);
+      // Fold descriptors (host/analysis/descriptors.hpp): wavelength of A2's spectrum on the map.
+      fmt::print("step {}: fold wavelength {:.4g} (degree {} of {}..{}, band rms of H {:.3g}, {}), max SD {:.4g}\n", s,
+                 r.wavelength.wavelength, r.wavelength.degree, r.wavelength.l_min, r.wavelength.l_max,
+                 r.wavelength.band_rms, r.wavelength.status,
+                 r.sulcal_depth.size() > 0 ? r.sulcal_depth.maxCoeff() : 0.0);
       done += r.status == "OK";
       failed += r.status != "OK";
     } catch (const DataError& e) {

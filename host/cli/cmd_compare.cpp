@@ -77,6 +77,9 @@ void print_surface(const char* tag, const SurfaceMesh& s, const SurfaceAnalysis&
   } else {
     fmt::print("  no spherical map: fewer than 3 of u1..u6 have exactly 2 nodal domains (status NODAL)\n");
   }
+  fmt::print("  fold wavelength {:.4g} (degree {} of {}..{}, band rms of H {:.3g}, {}), max sulcal depth {:.4g}\n",
+             r.wavelength.wavelength, r.wavelength.degree, r.wavelength.l_min, r.wavelength.l_max,
+             r.wavelength.band_rms, r.wavelength.status, r.sulcal_depth.size() > 0 ? r.sulcal_depth.maxCoeff() : 0.0);
   fmt::print("  status: {}\n", r.status);
 }
 

@@ -54,6 +54,9 @@ void write_surface_analysis(File& f, const std::string& g, const SurfaceAnalysis
   check_rows(r.texture_smoothed.size(), "texture_smoothed");
   check_rows(r.eigenvectors.rows(), "eigenvectors");
   if (r.sphere.rows() > 0) check_rows(r.sphere.rows(), "sphere");
+  if (r.sd.size() > 0) check_rows(r.sd.size(), "sd");
+  if (r.si.size() > 0) check_rows(r.si.size(), "si");
+  if (r.cv.size() > 0) check_rows(r.cv.size(), "cv");
 
   f.create_group(g);
   f.set_attr(g, "source", r.source);
@@ -71,6 +74,20 @@ void write_surface_analysis(File& f, const std::string& g, const SurfaceAnalysis
   f.write(sm, to_std_vector(r.texture_smoothed), {nv});
   f.set_attr(sm, "T", r.smooth_time);
   f.set_attr(sm, "steps", r.smooth_steps);
+  if (r.sd.size() > 0) f.write(g + "/textures/SD", to_std_vector(r.sd), {nv});
+  if (r.si.size() > 0) f.write(g + "/textures/SI", to_std_vector(r.si), {nv});
+  if (r.cv.size() > 0) f.write(g + "/textures/CV", to_std_vector(r.cv), {nv});
+  if (r.has_wavelength) {
+    const std::string w = g + "/wavelength";
+    f.write(w + "/power", to_std_vector(r.wavelength_power), {static_cast<hsize_t>(r.wavelength_power.size())});
+    f.set_attr(w, "status", r.wavelength_status);
+    f.set_attr(w, "degree", r.wavelength_degree);
+    f.set_attr(w, "l_min", r.wavelength_l_min);
+    f.set_attr(w, "l_max", r.wavelength_l_max);
+    f.set_attr(w, "radius", r.wavelength_radius);
+    f.set_attr(w, "wavelength", r.wavelength);
+    f.set_attr(w, "band_rms", r.wavelength_band_rms);
+  }
   const auto k = static_cast<hsize_t>(r.eigenvalues.size());
   const std::string e = g + "/eigen";
   f.write(e + "/values", to_std_vector(r.eigenvalues), {k});
@@ -126,6 +143,21 @@ SurfaceAnalysisRecord read_surface_analysis(const File& f, const std::string& g)
   r.texture_smoothed = read_vector(f, sm);
   r.smooth_time = f.attr_double(sm, "T");
   r.smooth_steps = f.attr_int(sm, "steps");
+  if (f.exists(t + "/SD")) r.sd = read_vector(f, t + "/SD");
+  if (f.exists(t + "/SI")) r.si = read_vector(f, t + "/SI");
+  if (f.exists(t + "/CV")) r.cv = read_vector(f, t + "/CV");
+  const std::string w = g + "/wavelength";
+  r.has_wavelength = f.exists(w);
+  if (r.has_wavelength) {
+    r.wavelength_power = read_vector(f, w + "/power");
+    r.wavelength_status = f.attr_string(w, "status");
+    r.wavelength_degree = f.attr_int(w, "degree");
+    r.wavelength_l_min = f.attr_int(w, "l_min");
+    r.wavelength_l_max = f.attr_int(w, "l_max");
+    r.wavelength_radius = f.attr_double(w, "radius");
+    r.wavelength = f.attr_double(w, "wavelength");
+    r.wavelength_band_rms = f.attr_double(w, "band_rms");
+  }
   const std::string e = g + "/eigen";
   r.eigenvalues = read_vector(f, e + "/values");
   std::vector<hsize_t> d;
@@ -241,6 +273,8 @@ std::string stale_snapshot_analysis_reason(const File& f, std::int64_t step, con
     return "the earlier analysis computed another number of eigenpairs";
   if (!f.has_attr(g, "mapped_back") || (f.attr_int(g, "mapped_back") != 0) != mapped_back)
     return "the earlier analysis was mapped back differently";
+  if (!f.exists(g + "/wavelength") || !f.exists(g + "/textures/SI"))
+    return "the earlier analysis has no fold descriptors";
   return "";
 }
 

@@ -10,6 +10,11 @@
 //                          clamped_triangles (int64)
 //   G/textures/A1, A1_curv, A2          [#V] float64 raw textures
 //   G/textures/<texture>_smoothed       [#V] float64, attributes T (float64), steps (int64)
+//   G/textures/SI, CV [#V] float64 shape index, curvedness; SD [#V] float64 sulcal depth (when
+//                          computed); G/wavelength/power [l_max + 1] float64, attributes of
+//                          G/wavelength: status (string); degree, l_min, l_max (int64);
+//                          radius, wavelength, band_rms (float64) (fold descriptors,
+//                          host/analysis/descriptors.hpp; absent from files written before them)
 //   G/eigen/values [k], G/eigen/vectors [#V x k] float64; attributes of G/eigen: mass,
 //                          backend (strings); shift, tol, max_residual, orthonormality_error,
 //                          lambda0_ratio (float64); n_requested (int64)
@@ -41,6 +46,13 @@ struct SurfaceAnalysisRecord {
   Eigen::VectorXd a1, a1_curv, a2;   ///< #V raw textures (radians, 1/length, 1/length)
   std::string texture;               ///< the smoothed texture's name: A1, A1curv or A2
   Eigen::VectorXd texture_smoothed;  ///< #V
+  /// Fold descriptors: #V each, or 0 entries = not stored (SD without a hull; older files).
+  Eigen::VectorXd sd, si, cv;
+  bool has_wavelength = false;  ///< G/wavelength present
+  std::string wavelength_status;
+  std::int64_t wavelength_degree = 0, wavelength_l_min = 0, wavelength_l_max = 0;
+  double wavelength_radius = 0, wavelength = 0, wavelength_band_rms = 0;
+  Eigen::VectorXd wavelength_power;  ///< P(l), l = 0..l_max
   double smooth_time = 0;            ///< T, length^2 (attribute T)
   std::int64_t smooth_steps = 0;     ///< attribute steps
 

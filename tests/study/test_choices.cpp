@@ -55,12 +55,12 @@ std::vector<std::pair<std::string, std::string>> names_in(const std::string& cel
 }
 
 TEST(Choices, TextureNamesRoundTripAndCoverTheEnum) {
-  EXPECT_EQ(kTextures.size(), 3u);
+  EXPECT_EQ(kTextures.size(), 6u);
   for (const TextureInfo& t : kTextures) {
     EXPECT_EQ(parse_texture(t.name, "x"), t.kind);
     EXPECT_EQ(to_string(t.kind), t.name);
   }
-  EXPECT_EQ(texture_names(), "A1, A2, A1curv");
+  EXPECT_EQ(texture_names(), "A1, A2, A1curv, SD, SI, CV");
   // One default for every reader of a single texture (compare, analyze), first in the study's list.
   EXPECT_EQ(kDefaultTexture, TextureKind::A1);
   EXPECT_EQ(CompareOptions{}.texture, kDefaultTexture);
@@ -79,13 +79,14 @@ TEST(Choices, MassNamesRoundTripAndTheFirstIsTheDefault) {
 
 TEST(Choices, ABadNameGetsOneMessageFromTheCommandLineAndTheConfig) {
   EXPECT_EQ(usage_message([] { parse_texture("A9", "--texture"); }),
-            "--texture: texture 'A9' is not one of A1, A2, A1curv");
+            "--texture: texture 'A9' is not one of A1, A2, A1curv, SD, SI, CV");
   EXPECT_EQ(usage_message([] { parse_mass("heavy", "--mass"); }), "--mass: 'heavy' is not one of: consistent, lumped");
   const std::string cfg = usage_message([] {
     parse_study_config("[mesh.generate]\nsize = 0.1\n[analysis]\ntextures = [\"A1\", \"A9\"]\n", "s.toml", ".");
   });
-  EXPECT_EQ(cfg, "s.toml:4: analysis.textures: texture 'A9' is not one of A1, A2, A1curv");
-  EXPECT_EQ(usage_message([] { parse_texture("a1", "x"); }), "x: texture 'a1' is not one of A1, A2, A1curv");
+  EXPECT_EQ(cfg, "s.toml:4: analysis.textures: texture 'A9' is not one of A1, A2, A1curv, SD, SI, CV");
+  EXPECT_EQ(usage_message([] { parse_texture("a1", "x"); }),
+            "x: texture 'a1' is not one of A1, A2, A1curv, SD, SI, CV");
 }
 
 TEST(Choices, StudyConfigReadsEveryNameOfTheTables) {
