@@ -5,6 +5,7 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include <Eigen/Geometry>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -17,6 +18,7 @@
 #include "host/analysis/compare.hpp"
 #include "host/analysis/descriptors.hpp"
 #include "host/analysis/icosphere.hpp"
+#include "host/analysis/smoothing.hpp"
 #include "host/analysis/textures.hpp"
 #include "host/output/h5file.hpp"
 #include "host/output/surface_analysis.hpp"
