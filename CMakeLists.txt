@@ -124,10 +124,66 @@ if(CORTEXFOLD_WITH_MPI)
 endif()
 
 # ---------------------------------------------------------------- install
-# The figure script goes where host/study/figures.cpp looks for it: <bindir>/../share/cortexfold.
+# docs/install.md. Layout under the prefix:
+#   bin/cortexfold
+#   share/cortexfold/plot_*.py, share/cortexfold/studies/*.toml  (host/study/figures.hpp finds
+#       the figure script at <bindir>/../share/cortexfold first)
+#   include/cortexfold/{kernels,host/<lib>,cortexfold/version.hpp}  (the source tree's include
+#       paths: a consumer writes #include "kernels/solver.hpp" with -I<prefix>/include/cortexfold)
+#   lib/libcortexfold_<lib>.a, lib/cmake/cortexfold/ (find_package(cortexfold): cortexfold::<lib>),
+#   lib/pkgconfig/cortexfold.pc, cortexfold-kernels.pc
 include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(CORTEXFOLD_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/cortexfold)
+set(CORTEXFOLD_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/cortexfold)
+set(CORTEXFOLD_HOST_LIBS core mesh io gen output analysis sim study)  # dependency order
 install(TARGETS cortexfold RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(FILES scripts/plot_study.py DESTINATION ${CMAKE_INSTALL_DATADIR}/cortexfold)
+install(DIRECTORY scripts/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cortexfold FILES_MATCHING PATTERN "plot_*.py")
+install(DIRECTORY studies/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cortexfold/studies FILES_MATCHING PATTERN "*.toml")
+
+# The libraries' include folders (the source tree, build/generated) hold for the build tree
+# only; installed, they are include/cortexfold. Exported as cortexfold::<name without prefix>;
+# the INTERFACE helpers (warnings, gmsh, qhull, cholmod) are exported because the static
+# libraries name them as link-only dependencies.
+set(cortexfold_exported cortexfold_kernels)
+foreach(lib ${CORTEXFOLD_HOST_LIBS})
+  list(APPEND cortexfold_exported cortexfold_${lib})
+endforeach()
+foreach(lib ${cortexfold_exported})
+  get_target_property(dirs ${lib} INTERFACE_INCLUDE_DIRECTORIES)
+  set(fixed "")
+  foreach(d ${dirs})
+    list(APPEND fixed "$<BUILD_INTERFACE:${d}>")
+  endforeach()
+  list(APPEND fixed "$<INSTALL_INTERFACE:${CORTEXFOLD_INSTALL_INCLUDEDIR}>")
+  string(REPLACE "cortexfold_" "" short ${lib})
+  set_target_properties(${lib} PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${fixed}" EXPORT_NAME ${short})
+endforeach()
+foreach(lib cortexfold_warnings cortexfold_gmsh cortexfold_qhull cortexfold_cholmod)
+  string(REPLACE "cortexfold_" "detail_" short ${lib})
+  set_target_properties(${lib} PROPERTIES EXPORT_NAME ${short})
+endforeach()
+install(TARGETS ${cortexfold_exported} cortexfold_warnings cortexfold_gmsh cortexfold_qhull cortexfold_cholmod
+        EXPORT cortexfoldTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY kernels/ DESTINATION ${CORTEXFOLD_INSTALL_INCLUDEDIR}/kernels
+        FILES_MATCHING PATTERN "*.hpp" PATTERN "*.inl")
+foreach(lib ${CORTEXFOLD_HOST_LIBS})
+  install(DIRECTORY host/${lib}/ DESTINATION ${CORTEXFOLD_INSTALL_INCLUDEDIR}/host/${lib} FILES_MATCHING PATTERN "*.hpp")
+endforeach()
+install(FILES ${CMAKE_BINARY_DIR}/generated/cortexfold/version.hpp DESTINATION ${CORTEXFOLD_INSTALL_INCLUDEDIR}/cortexfold)
+install(EXPORT cortexfoldTargets NAMESPACE cortexfold:: DESTINATION ${CORTEXFOLD_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/cortexfoldConfig.cmake.in ${CMAKE_BINARY_DIR}/cortexfoldConfig.cmake
+                              INSTALL_DESTINATION ${CORTEXFOLD_INSTALL_CMAKEDIR})
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/cortexfoldConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/cortexfoldConfig.cmake ${CMAKE_BINARY_DIR}/cortexfoldConfigVersion.cmake
+        DESTINATION ${CORTEXFOLD_INSTALL_CMAKEDIR})
+# pkg-config: relocatable (prefix = ${pcfiledir}/<back to the prefix>), so `cmake --install
+# --prefix DIR` needs no reconfigure.
+file(RELATIVE_PATH CORTEXFOLD_PC_TO_PREFIX /p/${CMAKE_INSTALL_LIBDIR}/pkgconfig /p)
+foreach(pc cortexfold cortexfold-kernels)
+  configure_file(cmake/${pc}.pc.in ${CMAKE_BINARY_DIR}/${pc}.pc @ONLY)
+  install(FILES ${CMAKE_BINARY_DIR}/${pc}.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endforeach()
 
 # ---------------------------------------------------------------- tests, benchmarks, fuzzers
 if(CORTEXFOLD_BUILD_TESTS)

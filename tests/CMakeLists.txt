@@ -30,6 +30,12 @@ foreach(script ${cli_scripts})
 endforeach()
 
 # The Slurm path on a one-machine cluster (label slow; skips unless root with slurm-wlm).
+# Install into a temporary prefix, build tests/install/downstream against it (CMake package and
+# pkg-config), run the installed `cortexfold plot` (docs/install.md).
+add_test(NAME install.downstream COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh ${CMAKE_BINARY_DIR}
+         ${CMAKE_COMMAND} ${CMAKE_CXX_COMPILER} ${CMAKE_GENERATOR})
+set_tests_properties(install.downstream PROPERTIES LABELS "fast;cli" ENVIRONMENT "OMP_NUM_THREADS=2")
+
 add_test(NAME slurm.study COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_study.sh $<TARGET_FILE:cortexfold>)
 set_tests_properties(slurm.study PROPERTIES LABELS "slow" SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
   ENVIRONMENT "OMP_NUM_THREADS=2;CORTEXFOLD_SOURCE_DIR=${CMAKE_SOURCE_DIR};CORTEXFOLD_BINARY_DIR=${CMAKE_BINARY_DIR}")

@@ -1,8 +1,9 @@
-// `cortexfold plot STUDY_DIR_OR_SUMMARY [--outdir DIR] [--quiet]`
-// Regenerates a study's figures from its summary.h5 (docs/hdf5-schema.md, "study summary") with
-// the figure script (host/study/figures.hpp: $CORTEXFOLD_PLOT_SCRIPT, $CORTEXFOLD_DATA_DIR,
-// <bindir>/../share/cortexfold, the source tree) under /usr/bin/python3. A folder means its
-// summary.h5; the figures go to <summary folder>/figures unless --outdir says otherwise.
+// `cortexfold plot STUDY_DIR_OR_SUMMARY [-o DIR] [--format png,pdf,svg] [--dpi N] [--quiet]`
+// Regenerates every figure of a study from its summary.h5 (docs/hdf5-schema.md, "study
+// summary") with the figure script the study itself runs (host/study/figures.hpp:
+// $CORTEXFOLD_PLOT_SCRIPT, <bindir>/../share/cortexfold, $CORTEXFOLD_DATA_DIR, the source tree of
+// a build-tree binary) under /usr/bin/python3. A folder means its summary.h5; the figures go to
+// <summary folder>/figures unless -o/--out says otherwise; each figure once per format.
 #include <fmt/format.h>
 
 #include <filesystem>
@@ -20,12 +21,13 @@ namespace {
 namespace fs = std::filesystem;
 
 struct PlotArgs {
-  std::string input, outdir;
-  bool quiet = false;
+  std::string input, outdir, formats = "png";
+  FigureOptions fig;
 };
 
-void run(const PlotArgs& a) {
+void run(PlotArgs& a) {
   std::error_code ec;
+  a.fig.formats = parse_figure_formats(a.formats, "--format");
   fs::path summary = a.input;
   if (fs::is_directory(summary, ec)) summary /= "summary.h5";
   if (!fs::exists(summary, ec))
@@ -40,8 +42,8 @@ void run(const PlotArgs& a) {
     throw UsageError("--outdir " + outdir.string() + ": exists and is not a folder");
   fs::create_directories(outdir, ec);
   if (ec) throw IoError(outdir.string() + ": cannot create the figure folder (" + ec.message() + ")");
-  make_figures(summary, outdir, a.quiet);
-  if (!a.quiet)
+  make_figures(summary, outdir, a.fig);
+  if (!a.fig.quiet)
     fmt::print("figures of study '{}' ({} x {} members, {} steps) in {}\n", s.study, s.grid_a.size(), s.grid_b.size(),
                s.steps.size(), outdir.string());
 }
@@ -53,8 +55,13 @@ void register_plot(CLI::App& app) {
   auto* sub = app.add_subcommand("plot", "regenerate a study's figures from its summary.h5 (scripts/plot_study.py)");
   sub->add_option("study", a->input, "study output folder, or its summary.h5")->required();
   sub->add_option("-o,--out,--outdir", a->outdir, "folder for the figures (default: <summary folder>/figures)");
+  sub->add_option("--format", a->formats, "comma-separated file formats: png, pdf, svg (pdf and svg are vector)")
+      ->capture_default_str();
+  sub->add_option("--dpi", a->fig.dpi, "raster resolution of PNGs and of the surface panels in PDF/SVG")
+      ->check(CLI::Range(kMinFigureDpi, kMaxFigureDpi))
+      ->capture_default_str();
   sub->callback([a] {
-    a->quiet = !log::show_info();  // -q/--quiet, CORTEXFOLD_LOG_LEVEL (host/core/log.hpp)
+    a->fig.quiet = !log::show_info();  // -q/--quiet, CORTEXFOLD_LOG_LEVEL (host/core/log.hpp)
     run(*a);
   });
 }

@@ -94,16 +94,18 @@ class PlotScript : public ::testing::Test {
   void TearDown() override { SetUp(); }
 };
 
-TEST_F(PlotScript, SearchOrderEnvironmentThenInstallThenSource) {
+// host/study/figures.hpp: the installed location, then $CORTEXFOLD_DATA_DIR, then the source tree (this test
+// binary lies inside the build folder, so the source tree is a candidate).
+TEST_F(PlotScript, SearchOrderExplicitThenInstallThenDataDirThenSource) {
   ::setenv("CORTEXFOLD_PLOT_SCRIPT", "/p/plot.py", 1);
   ::setenv("CORTEXFOLD_DATA_DIR", "/d", 1);
   const auto c = plot_script_candidates();
-  ASSERT_GE(c.size(), 4u);
+  ASSERT_EQ(c.size(), 4u);
   EXPECT_EQ(c[0], fs::path("/p/plot.py"));
-  EXPECT_EQ(c[1], fs::path("/d/plot_study.py"));
   const fs::path bin = fs::read_symlink("/proc/self/exe").parent_path();
-  EXPECT_EQ(c[2], (bin / "../share/cortexfold/plot_study.py").lexically_normal());
-  EXPECT_EQ(c.back(), fs::path(kSourceDir) / "scripts" / "plot_study.py");
+  EXPECT_EQ(c[1], (bin / "../share/cortexfold/plot_study.py").lexically_normal());
+  EXPECT_EQ(c[2], fs::path("/d/plot_study.py"));
+  EXPECT_EQ(c[3], fs::path(kSourceDir) / "scripts" / "plot_study.py");
 }
 
 TEST_F(PlotScript, FoundInTheDataDirBeforeTheSourceTree) {
