@@ -293,7 +293,7 @@ def folded_surfaces(f, save):
     label = f"{TEXTURE_NAMES.get(tex, tex)}" + (f" ({unit})" if unit else "") + ", smoothed; clipped at the 98th percentile of |value|"
     colorbar(fig, norm, axes, label, shrink=0.6, extend="both")
     step = int(g.attrs.get("step", -1))
-    fig.suptitle(f"Surfaces at step {step} mapped back by $M_{{ab}}^{{-1}}$, coloured by {tex} (same scale in every panel; {view_text()})")
+    fig.suptitle(f"Surfaces at step {step} mapped back by $M_{{ab}}^{{-1}}$, coloured by {tex}\n(same colour scale in every panel; {view_text()})")
     save(fig, "folded_surfaces")
 
 
@@ -322,7 +322,7 @@ def eigenfunctions(f, save):
             cb.ax.tick_params(labelsize=6)
             cb.set_label("1/length", fontsize=7)
     fig.suptitle("Six first non-trivial Laplace-Beltrami eigenfunctions of the reference surface "
-                 f"(M-orthonormal; blue -, red +; {view_text()}); selected ones marked")
+                 f"(M-orthonormal; blue -, red +; selected ones marked)\n{view_text()}")
     save(fig, "eigenfunctions")
 
 
