@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `cortexfold plot`: a study's figures made again from its summary.h5 alone (a study folder or
 # the summary file, --outdir), the figure script found through $CORTEXFOLD_PLOT_SCRIPT and
-# through the installed layout <bindir>/../share/cortexfold/plot_study.py, and refusals (no such
+# through the installed layout <bindir>/../share/cortexfold/plot_study.py before
+# $CORTEXFOLD_DATA_DIR, and refusals (no such
 # path, a file that is not a summary, an incomplete summary, a missing explicit script, an
 # --outdir that is a file) with the right exit code and the path named.
 source "$(dirname "$0")/common.sh"
@@ -46,8 +47,13 @@ cp wrap.py inst/share/cortexfold/plot_study.py
 expect_exit 0 "installed layout" -- env MARK=mark_inst inst/bin/cortexfold plot st --outdir f_inst --quiet
 [ -f mark_inst ] && pass_count=$((pass_count + 1)) || { echo "FAIL: <bindir>/../share/cortexfold/plot_study.py was not the script run"; fail=1; }
 cp wrap.py data_dir/plot_study.py
-expect_exit 0 "CORTEXFOLD_DATA_DIR before the installed layout" -- env MARK=mark_data CORTEXFOLD_DATA_DIR="$SCRATCH/data_dir" inst/bin/cortexfold plot st --outdir f_data --quiet
-[ -f mark_data ] && pass_count=$((pass_count + 1)) || { echo "FAIL: \$CORTEXFOLD_DATA_DIR/plot_study.py was not the script run"; fail=1; }
+# The installed layout before $CORTEXFOLD_DATA_DIR (host/study/figures.hpp); the mark holds the
+# path of the script that ran.
+expect_exit 0 "the installed layout before CORTEXFOLD_DATA_DIR" -- env MARK=mark_both CORTEXFOLD_DATA_DIR="$SCRATCH/data_dir" inst/bin/cortexfold plot st --outdir f_both --quiet
+grep -q "inst/share/cortexfold/plot_study.py" mark_both 2>/dev/null && pass_count=$((pass_count + 1)) || { echo "FAIL: with both, ran $(cat mark_both 2>/dev/null), not the installed script"; fail=1; }
+mkdir -p lone/bin && cp "$CF" lone/bin/cortexfold
+expect_exit 0 "CORTEXFOLD_DATA_DIR for a binary without share/" -- env MARK=mark_data CORTEXFOLD_DATA_DIR="$SCRATCH/data_dir" lone/bin/cortexfold plot st --outdir f_data --quiet
+grep -q "data_dir/plot_study.py" mark_data 2>/dev/null && pass_count=$((pass_count + 1)) || { echo "FAIL: ran $(cat mark_data 2>/dev/null), not \$CORTEXFOLD_DATA_DIR/plot_study.py"; fail=1; }
 
 # Refusals.
 expect_exit 2 "no argument" -- "$CF" plot
