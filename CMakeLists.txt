@@ -138,7 +138,8 @@ set(CORTEXFOLD_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/cortexfold)
 set(CORTEXFOLD_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/cortexfold)
 set(CORTEXFOLD_HOST_LIBS core mesh io gen output analysis sim study)  # dependency order
 install(TARGETS cortexfold RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY scripts/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cortexfold FILES_MATCHING PATTERN "plot_*.py")
+install(DIRECTORY scripts/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cortexfold FILES_MATCHING PATTERN "plot_*.py"
+        PATTERN "__pycache__" EXCLUDE)
 install(DIRECTORY studies/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cortexfold/studies FILES_MATCHING PATTERN "*.toml")
 
 # The libraries' include folders (the source tree, build/generated) hold for the build tree
