@@ -87,12 +87,12 @@ if $PY -c "import h5py, matplotlib" 2>/dev/null; then
   $PY "$SRC/tests/cli/plot_synthetic_summary.py" "$T/s.h5" --na 2 --nb 2
   clean=(env -u CORTEXFOLD_DATA_DIR -u CORTEXFOLD_PLOT_SCRIPT -u CORTEXFOLD_SOURCE_DIR)
   run "installed cortexfold plot" -- "${clean[@]}" "$P/bin/cortexfold" -v plot "$T/s.h5" -o "$T/fig1" --dpi 50
-  check grep -qF "figures: /usr/bin/python3 '$P/bin/../share/cortexfold/plot_study.py'" <<<"$OUT" \
+  check grep -qF "figures: /usr/bin/python3 '$P/share/cortexfold/plot_study.py'" <<<"$OUT" \
     "the installed binary did not run its installed script: $(grep 'figures:' <<<"$OUT")"
   check [ -s "$T/fig1/frob.png" ] "the installed binary made no frob.png"
   mv "$P" "$T/moved"
   run "moved prefix: cortexfold plot" -- "${clean[@]}" "$T/moved/bin/cortexfold" -v plot "$T/s.h5" -o "$T/fig2" --dpi 50
-  check grep -qF "'$T/moved/bin/../share/cortexfold/plot_study.py'" <<<"$OUT" "the moved prefix's script was not run"
+  check grep -qF "'$T/moved/share/cortexfold/plot_study.py'" <<<"$OUT" "the moved prefix's script was not run"
   check [ -s "$T/fig2/frob.png" ] "the moved prefix made no frob.png"
   mkdir -p "$T/lonely"
   cp "$T/moved/bin/cortexfold" "$T/lonely/cortexfold"
