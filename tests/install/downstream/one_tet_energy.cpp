@@ -1,7 +1,9 @@
 // The elastic energy of one tet stretched by F = diag(s, 1, 1) through the installed kernels
 // API (GrowthSolver::elastic_energy), against the closed form of the neo-Hookean law
 // (kernels/neo_hookean.hpp): V0 [mu/2 (J^(-2/3) tr(F^T F) - 3) + K/2 (J - 1)^2], J = s,
-// V0 = 1/6, mu = mu_gray (a surface node: cortex), K = 5. Exit 0 and prints the energy on success.
+// V0 = 1/6, K = 5, mu = mu_white + (mu_gray - mu_white) gm with the cortex indicator of depth 0,
+// gm = 1 / (1 + exp(-10)) (the sigmoid of model.md §3 at the surface). Exit 0 and prints the
+// energy on success.
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -33,7 +35,8 @@ int main() {
   for (int i = 0; i < 4; ++i) x[3 * i] *= s;
   solver.set_state(x, std::vector<double>(12, 0.0), 0.0, 0);
   const double E = solver.elastic_energy();
-  const double J = s, K = p.law.K, mu = p.mu_gray;
+  const double gm = 1.0 / (1.0 + std::exp(-10.0));
+  const double J = s, K = p.law.K, mu = p.mu_white + (p.mu_gray - p.mu_white) * gm;
   const double expected = (mu / 2 * (std::pow(J, -2.0 / 3.0) * (s * s + 2) - 3) + K / 2 * (J - 1) * (J - 1)) / 6.0;
   std::printf("elastic energy %.17g expected %.17g\n", E, expected);
   if (!(std::abs(E - expected) <= 1e-14 * std::abs(expected)) || !(E > 0)) {
