@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <cstdint>
 #include <numeric>
 
 namespace cf {
@@ -110,7 +112,70 @@ std::vector<index_t> rcm_node_order(const TetMesh& m) {
   return new_of_old;
 }
 
-ReorderReport reorder_for_locality(TetMesh& m) {
+bool parse_node_ordering(const std::string& name, NodeOrdering* out) {
+  if (name == "rcm") {
+    *out = NodeOrdering::Rcm;
+    return true;
+  }
+  if (name == "hilbert") {
+    *out = NodeOrdering::Hilbert;
+    return true;
+  }
+  return false;
+}
+
+std::uint64_t hilbert_index_3d(std::uint32_t x, std::uint32_t y, std::uint32_t z, int bits) {
+  // J. Skilling, "Programming the Hilbert curve", AIP Conf. Proc. 707 (2004): axes to the
+  // transposed Hilbert index in place, then interleave the bits (x most significant).
+  std::uint32_t X[3] = {x, y, z};
+  const std::uint32_t M = 1u << (bits - 1);
+  for (std::uint32_t Q = M; Q > 1; Q >>= 1) {  // inverse undo excess work
+    const std::uint32_t P = Q - 1;
+    for (int i = 0; i < 3; ++i) {
+      if (X[i] & Q) {
+        X[0] ^= P;
+      } else {
+        const std::uint32_t t = (X[0] ^ X[i]) & P;
+        X[0] ^= t;
+        X[i] ^= t;
+      }
+    }
+  }
+  for (int i = 1; i < 3; ++i) X[i] ^= X[i - 1];  // Gray encode
+  std::uint32_t t = 0;
+  for (std::uint32_t Q = M; Q > 1; Q >>= 1)
+    if (X[2] & Q) t ^= Q - 1;
+  for (int i = 0; i < 3; ++i) X[i] ^= t;
+  std::uint64_t h = 0;
+  for (int b = bits - 1; b >= 0; --b)
+    for (int i = 0; i < 3; ++i) h = (h << 1) | ((X[i] >> b) & 1u);
+  return h;
+}
+
+std::vector<index_t> hilbert_node_order(const TetMesh& m) {
+  const index_t nn = m.num_nodes();
+  std::vector<index_t> new_of_old(static_cast<size_t>(nn));
+  if (nn == 0) return new_of_old;
+  constexpr int kBits = 21;  // 3 x 21 = 63 bits
+  const Eigen::RowVector3d lo = m.nodes.colwise().minCoeff(), hi = m.nodes.colwise().maxCoeff();
+  // One scale for all axes (cubic cells), so the curve's locality is isotropic.
+  const double extent = (hi - lo).maxCoeff();
+  const double scale = extent > 0 ? (static_cast<double>(1u << kBits) - 1) / extent : 0;
+  std::vector<std::pair<std::uint64_t, index_t>> key(static_cast<size_t>(nn));
+  for (index_t i = 0; i < nn; ++i) {
+    std::uint32_t c[3];
+    for (int a = 0; a < 3; ++a) {
+      const double q = std::floor((m.nodes(i, a) - lo[a]) * scale);
+      c[a] = static_cast<std::uint32_t>(std::clamp(q, 0.0, static_cast<double>((1u << kBits) - 1)));
+    }
+    key[static_cast<size_t>(i)] = {hilbert_index_3d(c[0], c[1], c[2], kBits), i};
+  }
+  std::sort(key.begin(), key.end());
+  for (size_t k = 0; k < key.size(); ++k) new_of_old[static_cast<size_t>(key[k].second)] = static_cast<index_t>(k);
+  return new_of_old;
+}
+
+ReorderReport reorder_for_locality(TetMesh& m, NodeOrdering ordering) {
   ReorderReport rep;
   auto bandwidth = [](const TetMesh& mm) {
     size64_t bw = 0;
@@ -124,7 +189,7 @@ ReorderReport reorder_for_locality(TetMesh& m) {
   const index_t nn = m.num_nodes(), nt = m.num_tets();
   if (m.node_input_id.size() != static_cast<size_t>(nn) || m.tet_input_id.size() != static_cast<size_t>(nt))
     m.reset_input_ids();
-  std::vector<index_t> p = rcm_node_order(m);
+  std::vector<index_t> p = ordering == NodeOrdering::Hilbert ? hilbert_node_order(m) : rcm_node_order(m);
 
   MatX3r nodes(nn, 3);
   std::vector<index_t> nid(static_cast<size_t>(nn));
