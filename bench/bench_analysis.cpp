@@ -3,7 +3,10 @@
 // operators, textures A1+A2, heat smoothing, 10 eigenpairs, nodal domains + selection,
 // spherical map + quality, convex hull) plus resampling against a second surface and the
 // correlations, and prints one PERFORMANCE line per size with the peak RSS.
-//   bench_analysis [--smoke] [--large] [--levels 5,6,7] [--eigenpairs 10]
+//   bench_analysis [--smoke] [--large] [--levels 5,6,7] [--eigenpairs 10] [--no-overlap] [--hash]
+// --hash adds a HASH line per size: FNV-1a of the bytes of the smoothed texture, eigenvalues,
+// eigenvectors, sphere map, resampled texture and both r (a bit-identity check between builds
+// or thread counts; the timings are not hashed).
 // --smoke runs one tiny size (642 vertices) quickly (ctest). Reference (analysis.md): LaPy/
 // scipy take 0.22 / 1.3 / 8.2 / 52 s for 10 eigenpairs at 10k / 40k / 160k / 640k.
 #include <fmt/format.h>
@@ -11,6 +14,7 @@
 #include <sys/resource.h>
 
 #include <chrono>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <sstream>
@@ -26,6 +30,21 @@ using namespace cf;
 using namespace cf::analysis;
 
 namespace {
+struct Fnv {
+  std::uint64_t h = 1469598103934665603ull;
+  void bytes(const void* p, size_t n) {
+    const auto* c = static_cast<const unsigned char*>(p);
+    for (size_t i = 0; i < n; ++i) {
+      h ^= c[i];
+      h *= 1099511628211ull;
+    }
+  }
+  template <class M>
+  void mat(const M& m) {
+    bytes(m.data(), sizeof(double) * static_cast<size_t>(m.size()));
+  }
+};
+
 double peak_rss_mb() {
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
@@ -37,10 +56,12 @@ int main(int argc, char** argv) {
   cf::tune_allocator_for_large_arrays();
   std::vector<int> levels = {5, 6, 7};
   int eigenpairs = 10;
-  bool overlap = true;
+  bool overlap = true, hash = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--no-overlap")) {
       overlap = false;
+    } else if (!std::strcmp(argv[i], "--hash")) {
+      hash = true;
     } else if (!std::strcmp(argv[i], "--smoke")) {
       levels = {3};
     } else if (!std::strcmp(argv[i], "--large")) {
@@ -53,7 +74,8 @@ int main(int argc, char** argv) {
     } else if (!std::strcmp(argv[i], "--eigenpairs") && i + 1 < argc) {
       eigenpairs = std::atoi(argv[++i]);
     } else {
-      fmt::print(stderr, "usage: {} [--smoke] [--large] [--levels 5,6,7] [--eigenpairs 10] [--no-overlap]\n", argv[0]);
+      fmt::print(stderr, "usage: {} [--smoke] [--large] [--levels 5,6,7] [--eigenpairs 10] [--no-overlap] [--hash]\n",
+                 argv[0]);
       return 2;
     }
   }
@@ -96,6 +118,18 @@ int main(int argc, char** argv) {
         "solves={} residual={:.1e} r={:.5f} r_area={:.5f} fallbacks={} peak_rss_mb={:.1f}\n",
         A.num_vertices(), ta + tr, p.eigen, a.eig.backend, a.eig.iterations, a.eig.operator_applications,
         a.eig.max_residual, r.r, rw.r, st.fallbacks(), peak_rss_mb());
+    if (hash) {
+      Fnv f;
+      f.mat(a.texture);
+      f.mat(a.eig.values);
+      f.mat(a.eig.vectors);
+      f.mat(a.sphere);
+      f.mat(a_on_b);
+      f.bytes(&r.r, sizeof r.r);
+      f.bytes(&rw.r, sizeof rw.r);
+      fmt::print("HASH vertices={} threads={} analysis_fnv1a={:016x} r={:.17g} r_area={:.17g} lambda_9={:.17g}\n",
+                 A.num_vertices(), omp_get_max_threads(), f.h, r.r, rw.r, a.eig.values[a.eig.values.size() - 1]);
+    }
   }
   return 0;
 }
