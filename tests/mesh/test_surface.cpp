@@ -5,6 +5,8 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
+#include <cstdint>
+#include <cstdlib>
 #include <numeric>
 #include <random>
 #include <set>
@@ -211,6 +213,81 @@ TEST(Reorder, KeepsInputIdsAndGeometryAndCutsBandwidth) {
   }
   EXPECT_NEAR(total_tet_volume(sh), total_tet_volume(before), 1e-12);
   // Tets are sorted by their smallest node.
+  for (index_t e = 1; e < sh.num_tets(); ++e) EXPECT_LE(sh.tets.row(e - 1).minCoeff(), sh.tets.row(e).minCoeff());
+}
+
+TEST(Reorder, HilbertIndexVisitsEveryCellOnceThroughFaceNeighbours) {
+  // Order-3 curve on the 8^3 grid: a bijection onto [0, 512) whose consecutive cells share a face.
+  const int bits = 3, side = 1 << bits;
+  std::vector<std::array<int, 3>> cell_of(static_cast<size_t>(side * side * side), {-1, -1, -1});
+  for (int x = 0; x < side; ++x)
+    for (int y = 0; y < side; ++y)
+      for (int z = 0; z < side; ++z) {
+        const std::uint64_t h = hilbert_index_3d(static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(y),
+                                                 static_cast<std::uint32_t>(z), bits);
+        ASSERT_LT(h, cell_of.size());
+        ASSERT_EQ(cell_of[h][0], -1) << "index " << h << " given twice";
+        cell_of[h] = {x, y, z};
+      }
+  EXPECT_EQ(cell_of.front(), (std::array<int, 3>{0, 0, 0}));
+  for (size_t h = 1; h < cell_of.size(); ++h) {
+    int dist = 0;
+    for (int a = 0; a < 3; ++a) dist += std::abs(cell_of[h][a] - cell_of[h - 1][a]);
+    EXPECT_EQ(dist, 1) << "cells " << h - 1 << " and " << h;
+  }
+}
+
+TEST(Reorder, ParsesOrderingNames) {
+  NodeOrdering o = NodeOrdering::Hilbert;
+  EXPECT_TRUE(parse_node_ordering("rcm", &o));
+  EXPECT_EQ(o, NodeOrdering::Rcm);
+  EXPECT_TRUE(parse_node_ordering("hilbert", &o));
+  EXPECT_EQ(o, NodeOrdering::Hilbert);
+  EXPECT_FALSE(parse_node_ordering("morton", &o));
+  EXPECT_FALSE(parse_node_ordering("RCM", &o));
+}
+
+TEST(Reorder, HilbertKeepsInputIdsAndGeometryAndRestoresLocality) {
+  TetMesh m = kuhn_grid(8);
+  std::mt19937 rng(11);
+  std::vector<index_t> perm(static_cast<size_t>(m.num_nodes()));
+  std::iota(perm.begin(), perm.end(), 0);
+  std::shuffle(perm.begin(), perm.end(), rng);
+  TetMesh sh = m;
+  for (index_t i = 0; i < m.num_nodes(); ++i) sh.nodes.row(perm[static_cast<size_t>(i)]) = m.nodes.row(i);
+  for (index_t e = 0; e < m.num_tets(); ++e)
+    for (int k = 0; k < 4; ++k) sh.tets(e, k) = perm[static_cast<size_t>(m.tets(e, k))];
+  sh.reset_input_ids();
+  const TetMesh before = sh;
+  // Mean node-index span of a tet (max - min): the gather distance the solver sees.
+  auto mean_span = [](const TetMesh& t) {
+    double s = 0;
+    for (index_t e = 0; e < t.num_tets(); ++e) s += t.tets.row(e).maxCoeff() - t.tets.row(e).minCoeff();
+    return s / t.num_tets();
+  };
+  TetMesh again = sh;
+  reorder_for_locality(sh, NodeOrdering::Hilbert);
+  reorder_for_locality(again, NodeOrdering::Hilbert);
+  EXPECT_EQ(sh.tets, again.tets);  // deterministic
+  EXPECT_EQ(sh.node_input_id, again.node_input_id);
+  EXPECT_LT(mean_span(sh) * 4, mean_span(before)) << mean_span(before) << " -> " << mean_span(sh);
+  // Consecutive nodes are close in space: on the unit grid most steps are one edge.
+  double step = 0;
+  for (index_t i = 1; i < sh.num_nodes(); ++i) step += (sh.nodes.row(i) - sh.nodes.row(i - 1)).norm();
+  EXPECT_LT(step / (sh.num_nodes() - 1), 1.5);
+  std::vector<char> seen(static_cast<size_t>(sh.num_nodes()), 0);
+  for (index_t i = 0; i < sh.num_nodes(); ++i) {
+    const index_t in = sh.node_input_id[static_cast<size_t>(i)];
+    ASSERT_GE(in, 0);
+    seen[static_cast<size_t>(in)] = 1;
+    EXPECT_EQ(sh.nodes.row(i), before.nodes.row(in));
+  }
+  EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), sh.num_nodes());
+  for (index_t e = 0; e < sh.num_tets(); ++e) {
+    const index_t in = sh.tet_input_id[static_cast<size_t>(e)];
+    for (int k = 0; k < 4; ++k) EXPECT_EQ(sh.node_input_id[static_cast<size_t>(sh.tets(e, k))], before.tets(in, k));
+  }
+  EXPECT_NEAR(total_tet_volume(sh), total_tet_volume(before), 1e-12);
   for (index_t e = 1; e < sh.num_tets(); ++e) EXPECT_LE(sh.tets.row(e - 1).minCoeff(), sh.tets.row(e).minCoeff());
 }
 
