@@ -27,6 +27,7 @@ void dseupd_(const int* rvec, const char* howmny, int* select, double* d, double
 namespace cf::analysis {
 
 namespace {
+using RowMajorSparse = Eigen::SparseMatrix<double, Eigen::RowMajor>;
 std::mutex& arpack_mutex() {
   static std::mutex m;
   return m;
@@ -92,6 +93,11 @@ EigenResult laplace_beltrami_eigenpairs(const SparseMatrix& K, const SparseMatri
     info = 1;
   }
 
+  // Row-major copies of M and K for the products: a row-major product gathers each y_i in a
+  // register (y_i = sum_j A_ij x_j, j ascending) where the column-major one scatters into y
+  // (y_i += A_ij x_j, j ascending): the same operations in the same order, so the same bits,
+  // at a fraction of the memory traffic. (ARPACK asks for about three M x per OP x.)
+  const RowMajorSparse Mr = M;
   std::lock_guard<std::mutex> lock(arpack_mutex());
   Eigen::VectorXd tmp(n);
   int applications = 0;
@@ -105,7 +111,7 @@ EigenResult laplace_beltrami_eigenpairs(const SparseMatrix& K, const SparseMatri
       if (ido == 1) {
         y = Eigen::Map<const Eigen::VectorXd>(&workd[ipntr[2] - 1], n);
       } else {
-        tmp.noalias() = M * x;
+        tmp.noalias() = Mr * x;
         y = s2 * tmp;
       }
       chol->solve_in_place(y.data(), n);
@@ -113,7 +119,7 @@ EigenResult laplace_beltrami_eigenpairs(const SparseMatrix& K, const SparseMatri
     } else if (ido == 2) {
       Eigen::Map<const Eigen::VectorXd> x(&workd[ipntr[0] - 1], n);
       Eigen::Map<Eigen::VectorXd> y(&workd[ipntr[1] - 1], n);
-      tmp.noalias() = M * x;
+      tmp.noalias() = Mr * x;
       y = s2 * tmp;
     } else {
       break;
@@ -169,12 +175,15 @@ EigenResult laplace_beltrami_eigenpairs(const SparseMatrix& K, const SparseMatri
   double rmax = 0;
   Eigen::MatrixXd G(nev, nev);
   Eigen::VectorXd mu(n), ku(n);
-  for (int k = 0; k < nev; ++k) {
-    mu.noalias() = M * U.col(k);
-    mu *= s2;
-    ku.noalias() = K * U.col(k);
-    rmax = std::max(rmax, (ku - lam[k] * mu).norm() / mu.norm());
-    G.col(k) = U.transpose() * mu;
+  {
+    const RowMajorSparse Kr = K;
+    for (int k = 0; k < nev; ++k) {
+      mu.noalias() = Mr * U.col(k);
+      mu *= s2;
+      ku.noalias() = Kr * U.col(k);
+      rmax = std::max(rmax, (ku - lam[k] * mu).norm() / mu.norm());
+      G.col(k) = U.transpose() * mu;
+    }
   }
   res.max_residual = rmax;
   res.orthonormality_error = (G - Eigen::MatrixXd::Identity(nev, nev)).cwiseAbs().maxCoeff();

@@ -23,8 +23,11 @@ void heat_smooth(const SparseMatrix& K, const SparseMatrix& M, Eigen::MatrixXd& 
     const SparseMatrix A = M + dtau * K;
     chol.factor(A, "the smoothing matrix M + dtau K", opt.force_simplicial);
   }
+  // Row-major copy of M: the product gathers each row's sum in a register instead of scattering
+  // into the result, with the same operations in the same order (the same bits).
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> Mr = M;
   for (int s = 0; s < opt.steps; ++s) {
-    Eigen::MatrixXd rhs = M * U;
+    Eigen::MatrixXd rhs = Mr * U;
     U = chol.solve(rhs);
   }
 }
