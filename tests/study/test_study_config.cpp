@@ -34,7 +34,9 @@ TEST(StudyConfig, PaperConfigHasThe121MembersAndSeedTimeStep) {
 }
 
 TEST(StudyConfig, MemberMatrixAndNames) {
-  StudyGrid g{AxisRange::from_range(0.9, 1.1, 0.1), AxisRange{{1.0, 1.05}}};
+  StudyGrid g;
+  g.a = AxisRange::from_range(0.9, 1.1, 0.1);
+  g.b = AxisRange{{1.0, 1.05}};
   auto m = g.members();
   ASSERT_EQ(m.size(), 6u);
   EXPECT_EQ(m[3].name(), "a1.0000_b1.0500");
