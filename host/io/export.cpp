@@ -9,6 +9,7 @@
 #include "host/core/atomic_file.hpp"
 #include "host/core/error.hpp"
 #include "host/io/surface_formats.hpp"
+#include "host/io/vtu.hpp"
 
 namespace cf {
 namespace fs = std::filesystem;
@@ -119,6 +120,16 @@ std::vector<fs::path> write_export_frame(const ExportFrame& fr, ExportFormat fmt
       break;
   }
   return files;
+}
+
+fs::path export_volume_file(const fs::path& dir, const std::string& stem, std::int64_t step) {
+  return export_file(dir, stem, step, ".volume.vtu");
+}
+
+fs::path write_export_volume(const ExportVolumeFrame& fr, const fs::path& dir, const std::string& stem) {
+  const fs::path file = export_volume_file(dir, stem, fr.step);
+  write_vtu(fr.mesh, file.string(), VtuEncoding::Base64, fr.point_data, fr.cell_data);
+  return file;
 }
 
 void write_pvd(const fs::path& pvd, const std::vector<std::pair<double, fs::path>>& series) {

@@ -11,6 +11,9 @@
 //          model time) -- ParaView, VisIt, meshio
 //   off    <stem>_step<N>.off (positions %.17g, exact)
 //   stl    <stem>_step<N>.stl (binary, float32 positions; no textures)
+// and, with `export --volume`, the tet volume: <stem>_step<N>.volume.vtu (VTK XML
+// UnstructuredGrid of tetrahedra, base64 binary float64; point data per node, cell data
+// "domain" Int32 and per tet fields) and the time series <stem>.volume.pvd.
 // Positions and textures are written as given (the caller chooses the units).
 #include <Eigen/Core>
 #include <cstdint>
@@ -19,6 +22,7 @@
 #include <utility>
 #include <vector>
 
+#include "host/io/mesh_io.hpp"
 #include "host/io/surface_formats.hpp"
 #include "host/io/surface_io.hpp"
 #include "host/mesh/surface_mesh.hpp"
@@ -55,6 +59,15 @@ struct ExportFrame {
   ExportGifti gifti;
 };
 
+/// One time step of the tet volume (`export --volume`): mesh.nodes in the output units,
+/// mesh.tets and mesh.tet_domain as stored; point_data #N rows, cell_data #T rows.
+struct ExportVolumeFrame {
+  std::int64_t step = 0;
+  double t = 0;  ///< model time
+  TetMesh mesh;
+  std::vector<MeshField> point_data, cell_data;
+};
+
 /// "<dir>/<stem>_step<step><ext>" (ext with its dot, e.g. ".surf.gii").
 std::filesystem::path export_file(const std::filesystem::path& dir, const std::string& stem, std::int64_t step,
                                   const std::string& ext);
@@ -70,6 +83,15 @@ std::vector<std::filesystem::path> export_files(const std::filesystem::path& dir
 /// written. Each file is written atomically.
 std::vector<std::filesystem::path> write_export_frame(const ExportFrame& frame, ExportFormat fmt,
                                                       const std::filesystem::path& dir, const std::string& stem);
+
+/// "<dir>/<stem>_step<step>.volume.vtu", the file write_export_volume writes.
+std::filesystem::path export_volume_file(const std::filesystem::path& dir, const std::string& stem, std::int64_t step);
+
+/// Writes the volume frame as base64 binary VTU (write_vtu, host/io/vtu.hpp) to
+/// export_volume_file; returns that path. UsageError (write_vtu) when a field's length does not
+/// fit the mesh. Atomic.
+std::filesystem::path write_export_volume(const ExportVolumeFrame& frame, const std::filesystem::path& dir,
+                                          const std::string& stem);
 
 /// A triangle surface as VTK XML UnstructuredGrid with base64 binary arrays (UInt64 headers):
 /// Points Float64 #V x 3; connectivity Int32, offsets Int64, types UInt8 (5); PointData one
