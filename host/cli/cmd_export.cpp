@@ -36,6 +36,7 @@
 #include "host/core/output_path.hpp"
 #include "host/io/export.hpp"
 #include "host/io/xdmf.hpp"
+#include "host/io/xdmf_physical.hpp"
 #include "host/output/h5file.hpp"
 #include "host/output/result.hpp"
 #include "host/output/schema.hpp"
@@ -212,7 +213,9 @@ void run_export(const ExportArgs& a) {
     for (std::int64_t s : steps) outputs.push_back({export_volume_file(dir, stem, s), "--out", ""});
     outputs.push_back({vpvd, "--out", ""});
   }
+  const fs::path xdmf_input = input_frame_xdmf_path(dir / (stem + ".h5"));
   if (want_xdmf) outputs.push_back({xdmf, "--out", ""});
+  if (want_xdmf && input_units) outputs.push_back({xdmf_input, "--out", ""});
   {
     std::error_code ec;
     if (!fs::exists(dir, ec)) {
@@ -343,6 +346,13 @@ void run_export(const ExportArgs& a) {
     const h5::ResultXdmf view = h5::result_xdmf(f);
     write_xdmf(xdmf, a.file, view.entities, view.comment);
     ++nfiles;
+    if (input_units) {
+      write_xdmf_input_frame(xdmf_input, a.file, view.entities,
+                             "positions in the input's units (" + frame.units + ") and frame of " + frame.file +
+                                 ": x = c + s R x' of the stored x'; " + view.comment,
+                             xdmf_input_frame(norm));
+      ++nfiles;
+    }
   }
   if (!a.quiet) {
     std::string names;
@@ -355,7 +365,10 @@ void run_export(const ExportArgs& a) {
     if (a.volume) names += ",volume";
     fmt::print("exported {} snapshot(s) of {} to {}: {} files ({}) in {}{}\n", steps.size(), a.file, dir.string(),
                nfiles, names, units,
-               want_xdmf && input_units ? "; the .xdmf references the HDF5 datasets, in normalised units" : "");
+               want_xdmf && input_units
+                   ? "; the .xdmf references the HDF5 datasets in normalised units, the .physical.xdmf the same in "
+                     "input units (ParaView: open it with the XDMF Reader)"
+                   : "");
     const bool want_gifti = std::find(formats.begin(), formats.end(), ExportFormat::Gifti) != formats.end();
     if (want_gifti && input_units && frame.units != "mm")
       fmt::print(stderr,

@@ -26,6 +26,7 @@
 #include "host/core/progress.hpp"
 #include "host/gen/generate.hpp"
 #include "host/io/mesh_io.hpp"
+#include "host/io/mesh_io_units.hpp"
 #include "host/io/surface_io.hpp"
 #include "host/mesh/normalize.hpp"
 #include "host/mesh/quality.hpp"
@@ -402,6 +403,17 @@ void run_from_surface(const SurfaceOptions& o, const CLI::App& sub) {
   const TetMesh mesh = mesh_surface_interior(s, opt);
   const double mesh_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tm).count();
   report_and_write(mesh, o.common, fmt_out, v_input, "enclosed by the input surface", mesh_seconds, t0);
+  // The surface's unit, recorded where the mesh format can carry it (host/io/mesh_io_units.hpp).
+  if (const std::string units = input_length_units(o.surface); units != "unknown") {
+    if (record_mesh_units(o.common.out, fmt_out, units))
+      fmt::print("units: {} (of {}) recorded in {}; simulate takes it as --input-units\n", units, o.surface,
+                 o.common.out);
+    else
+      fmt::print(
+          "units: {} (of {}); a {} file cannot record it: give `cortexfold simulate {} --input-units {}`, or "
+          "write --format medit or .vtu, which record it\n",
+          units, o.surface, format_name(fmt_out), o.common.out, units);
+  }
   const TetSurface out_surf = extract_surface(mesh);
   print_bend("tet-mesh surface (t = 0)", out_surf.surface);
   report_run_cost(mesh, out_surf, cfg, o.model.rate);

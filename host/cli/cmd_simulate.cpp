@@ -4,10 +4,13 @@
 //  [--memory-limit SIZE|off] [--input-units mm|m|um|unknown]` (and the global -q/-v)
 // Loads, validates, normalises and reorders the mesh, applies M_ab, runs the growth solver
 // (host/sim/run.hpp) and writes the HDF5 result (docs/hdf5-schema.md) and, next to it, its
-// XDMF 3 sidecar <out without extension>.xdmf (h5::result_xdmf, for ParaView).
+// XDMF 3 sidecar <out without extension>.xdmf (h5::result_xdmf, for ParaView; normalised
+// units) and <out without extension>.physical.xdmf, the same view in the input file's units and
+// frame (write_xdmf_input_frame: ParaView's "XDMF Reader", VisIt).
 // --input-units records the length unit of the mesh file's coordinates (tet mesh formats carry
 // none: without it the result says "unknown", with it `cortexfold export` says which unit its
-// files are in); /mesh/normalization@input_units.
+// files are in); /mesh/normalization@input_units. Default: the unit the mesh file records
+// (host/io/mesh_io_units.hpp: Medit and VTU files of `mesh from-surface`), else the format's.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -20,10 +23,13 @@
 #include "host/core/log.hpp"
 #include "host/core/output_path.hpp"
 #include "host/io/mesh_io.hpp"
+#include "host/io/mesh_io_units.hpp"
 #include "host/io/xdmf.hpp"
+#include "host/io/xdmf_physical.hpp"
 #include "host/mesh/normalize.hpp"
 #include "host/mesh/reorder.hpp"
 #include "host/output/h5file.hpp"
+#include "host/output/result.hpp"
 #include "host/output/schema.hpp"
 #include "host/sim/run.hpp"
 #include "host/sim/sim_config.hpp"
@@ -85,9 +91,11 @@ void run_simulate(const SimulateArgs& a) {
   std::vector<CommandPath> inputs{{a.mesh, "mesh", ""}};
   if (!a.config.empty()) inputs.push_back({a.config, "--config", ""});
   const std::filesystem::path xdmf = std::filesystem::path(a.out).replace_extension(".xdmf");
+  const std::filesystem::path xdmf_input = input_frame_xdmf_path(a.out);
   check_output_paths({{spec.out, "--out", ""},
                       {spec.checkpoint, "--checkpoint", ""},
-                      {xdmf, "XDMF sidecar", "give --out a name ending in .h5"}},
+                      {xdmf, "XDMF sidecar", "give --out a name ending in .h5"},
+                      {xdmf_input, "XDMF sidecar in input units", "give --out a name ending in .h5"}},
                      inputs);
   if (a.resume && !std::filesystem::exists(spec.checkpoint))
     throw UsageError("--resume: no checkpoint at " + spec.checkpoint.string() + " (give --checkpoint PATH)");
@@ -99,6 +107,7 @@ void run_simulate(const SimulateArgs& a) {
   const MemoryLimit limit = resolve_memory_limit(a.memory_limit);  // validates the option first
 
   spec.mesh = load_tet_mesh(a.mesh);
+  const std::string file_units = mesh_file_units(a.mesh);  // DataError on a record of an unknown unit
   spec.norm = normalize_mesh(spec.mesh);
   reorder_for_locality(spec.mesh);
   // The memory check comes before the probe below allocates a solver: the snapshot count is
@@ -134,11 +143,16 @@ void run_simulate(const SimulateArgs& a) {
   spec.snapshot_nodes = a.snapshot_nodes;
   spec.quiet = a.quiet;
   spec.command_line = a.command_line;
-  spec.input_units = a.input_units;
+  // --input-units, else the unit the mesh file records (mesh from-surface writes it), else the
+  // format's (write_input_frame).
+  spec.input_units = a.input_units.empty() ? file_units : a.input_units;
   RunSummary r = run_simulation(spec);
   {
-    const h5::ResultXdmf view = h5::result_xdmf(h5::File::open_read(spec.out));
-    write_xdmf(xdmf, spec.out, view.entities, view.comment);
+    const h5::File res = h5::File::open_read(spec.out);
+    Normalization norm = spec.norm;
+    const h5::InputFrame frame = h5::read_input_frame(res, &norm);
+    const h5::ResultXdmf view = h5::result_xdmf(res);
+    write_result_sidecars(spec.out, view.entities, view.comment, norm, frame.units, frame.file);
   }
   if (!a.quiet)
     fmt::print("wrote {}: {} steps in {:.1f} s{}; GI {:.4f}, inverted {}\n", spec.out.string(), r.steps_done,
@@ -182,8 +196,8 @@ void register_simulate(CLI::App& app) {
                   "exceeds it");
   sub->add_option("--input-units", args->input_units,
                   "length unit of the mesh file's coordinates, recorded in the result for `cortexfold export`: mm, m, "
-                  "um or unknown (default: the unit the format fixes, else unknown; a mesh made by `mesh "
-                  "from-surface` from a GIFTI or FreeSurfer surface is in mm)");
+                  "um or unknown (default: the unit the mesh file records -- `mesh from-surface` writes it into Medit "
+                  "and VTU files of GIFTI or FreeSurfer surfaces, which are in mm -- else unknown)");
   sub->callback([args, steps_opt, t_end_opt] {
     args->quiet = !log::show_info();  // -q/--quiet, CORTEXFOLD_LOG_LEVEL (host/core/log.hpp)
     args->steps_given = steps_opt->count() > 0;

@@ -13,7 +13,11 @@
 #include "host/core/progress.hpp"
 #include "host/gen/generate.hpp"
 #include "host/io/mesh_io.hpp"
+#include "host/io/mesh_io_units.hpp"
+#include "host/io/xdmf.hpp"
+#include "host/io/xdmf_physical.hpp"
 #include "host/mesh/reorder.hpp"
+#include "host/output/result.hpp"
 #include "host/sim/simulation.hpp"
 #include "host/study/member_files.hpp"
 #include "host/study/member_identity.hpp"
@@ -108,8 +112,15 @@ void simulate_member(const StudyConfig& cfg, const StudyPrepared& p, const Membe
   spec.label = fmt::format("member {} {}", m.index, m.name());
   spec.progress_file = member_progress_path(cfg.out_dir, m);
   spec.command_line = fmt::format("cortexfold study {} --member {}", opt.config_path, m.index);
+  spec.input_units = mesh_file_units(p.mesh.source);  // as simulate: the unit the mesh file records, if any
   try {
     run_simulation(spec);
+    // <member>.xdmf and <member>.physical.xdmf, the sidecars simulate writes.
+    const h5::File res = h5::File::open_read(out);
+    Normalization norm = p.norm;
+    const h5::InputFrame frame = h5::read_input_frame(res, &norm);
+    const h5::ResultXdmf view = h5::result_xdmf(res);
+    write_result_sidecars(out, view.entities, view.comment, norm, frame.units, frame.file);
   } catch (const DataError& e) {
     const std::string what = e.what();
     if (what.find(m.name()) != std::string::npos) throw;
