@@ -97,7 +97,10 @@ for t, label in ((xt[0], "first"), (xt[-1], "last")):
     es = np.abs(srf - inp[ids[s2n]]).max() / scale
     print("%s step t=%.6g: max |x - input| / max|input|: volume %.3g, surface %.3g" % (label, t, ev, es))
     if label == "first":
-        check(ev <= 1e-9 and es <= 1e-9, "positions at t = 0 are the input mesh's coordinates (1e-9 relative)")
+        # ParaView 5.11's Xdmf 2 reader evaluates the Function in single precision (measured
+        # 7e-7 relative here); the constants themselves reproduce the input to 1e-14
+        # (tests/cli/export_units.sh evaluates them in float64 against 1e-9).
+        check(ev <= 2e-6 and es <= 2e-6, "positions at t = 0 are the input mesh's coordinates (2e-6 relative, the reader's float32)")
         check(np.array_equal(srf, vol[s2n]), "surface vertices coincide with their volume nodes")
     else:
         check(ev > 1e-6, "positions at the last step have moved (the geometry follows the time step)")

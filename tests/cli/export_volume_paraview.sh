@@ -52,6 +52,6 @@ expect_exit 0 "pvpython reads the volume series and the physical sidecar" -- \
   pvpython "$HERE/export_volume_paraview.py" "$PWD/out/run.volume.pvd" "$PWD/run.physical.xdmf" \
   "$PWD/input_nodes.npy" "$PWD/node_input_id.npy" "$PWD/surf_to_node.npy" "$H0MM" "$ALPHA" 3
 echo "$OUT" | grep -E "^(ok|FAIL|volume|depth|last|first|physical)"
-expect_out "ok: positions at t = 0 are the input mesh's coordinates (1e-9 relative)" "physical positions at t = 0"
+expect_out "ok: positions at t = 0 are the input mesh's coordinates" "physical positions at t = 0"
 if grep -q "^FAIL" <<<"$OUT"; then fail=1; fi
 finish
