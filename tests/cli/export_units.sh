@@ -106,7 +106,7 @@ b = [0.9, 1.0, 0.1]
 steps = [4]
 EOF
 expect_exit 0 "study on the VTU" -- "$CF" study units.toml --out study-out --quiet --jobs 1
-member=$(ls study-out/members/*.h5 2>/dev/null | grep -v '\.ckpt\.' | head -1)
+member=$(ls study-out/members/*.h5 2>/dev/null | grep -v -e '\.ckpt\.' -e '\.analysis\.' | head -1)
 if [ -n "$member" ]; then
   check_units "$member" mm "a study member takes its mesh file's unit"
   for e in xdmf physical.xdmf; do
