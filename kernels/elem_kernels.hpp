@@ -32,6 +32,9 @@ struct ElemArrays {
   real_t* g;            ///< T, written by the volume kernel
   real_t* gm;           ///< T, written by the volume kernel
   std::size_t T;        ///< number of tets (component stride)
+  /// T alpha multipliers of a regional growth map (growth_law.hpp), or nullptr without a map:
+  /// the solver then selects the volume kernel that never reads it.
+  const real_t* alpha_scale = nullptr;
 };
 
 /// The physics of one evaluation, the same for every tet: the law's parameters, mu(gm) and

@@ -9,8 +9,9 @@
 ///   vn[i]  += v_e / 4       (v_e = det A / 6, current volume)
 ///   vn0[i] += V0g_e / 4     (V0g = det G V0, det G = g^2 or g^3 when isotropic)
 /// and g_e, gm_e written to E.g, E.gm.  x: #N x 3. The policy is taken by value: a local copy
-/// cannot alias the arrays the loop writes.
-template <class Growth, ScatterMode M>
+/// cannot alias the arrays the loop writes. ScaledAlpha: g_e = 1 + gm_e alpha(t) s_e with the
+/// regional multiplier s_e = E.alpha_scale[e]; false: E.alpha_scale is not read.
+template <class Growth, ScatterMode M, bool ScaledAlpha = false>
 inline void volumes_for_elem_batch(const ElemArrays& E, const real_t* x, index_t e0, index_t nb, const Growth growth,
                                    real_t* vn, real_t* vn0) {
   alignas(64) real_t X[12][kElemBatch];
@@ -30,6 +31,7 @@ inline void volumes_for_elem_batch(const ElemArrays& E, const real_t* x, index_t
   const real_t* gb = E.grbar + o;
   real_t* gg = E.g + o;
   real_t* gmm = E.gm + o;
+  const real_t* as = ScaledAlpha ? E.alpha_scale + o : nullptr;
 #pragma omp simd
   for (index_t k = 0; k < nb; ++k) {
     real_t a00, a10, a20, a01, a11, a21, a02, a12, a22;
@@ -45,7 +47,11 @@ inline void volumes_for_elem_batch(const ElemArrays& E, const real_t* x, index_t
     }
     const real_t det = a00 * (a11 * a22 - a12 * a21) - a01 * (a10 * a22 - a12 * a20) + a02 * (a10 * a21 - a11 * a20);
     const real_t gm = growth.cortex_indicator(yb[k], gb[k]);
-    const real_t g = growth.factor(gm);
+    real_t g;
+    if constexpr (ScaledAlpha)
+      g = growth.factor_scaled(gm, as[k]);
+    else
+      g = growth.factor(gm);
     gg[k] = g;
     gmm[k] = gm;
     ov[k] = det * (1.0 / 24.0);
@@ -248,10 +254,10 @@ inline void forces_for_elem_batch(const ElemArrays& E, const real_t* x, const re
 
 /// The kernels behind one signature each, for the step's per-evaluation function pointers:
 /// the law is built from its parameters, the growth kinematics is GrowthKinematics.
-template <ScatterMode M>
+template <ScatterMode M, bool ScaledAlpha = false>
 void volumes_for_elem_batch_entry(const ElemArrays& E, const real_t* x, index_t e0, index_t nb, const ElemPhysics& ph,
                                   real_t* vn, real_t* vn0) {
-  volumes_for_elem_batch<GrowthKinematics, M>(E, x, e0, nb, ph.growth, vn, vn0);
+  volumes_for_elem_batch<GrowthKinematics, M, ScaledAlpha>(E, x, e0, nb, ph.growth, vn, vn0);
 }
 template <class Law, ScatterMode M>
 void forces_for_elem_batch_entry(const ElemArrays& E, const real_t* x, const real_t* jn, index_t e0, index_t nb,

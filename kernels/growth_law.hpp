@@ -7,6 +7,12 @@
 //   gm_e     = grbar_e / (1 + exp(sharpness (ybar_e / H(t) - 1)))       (sharpness 10)
 //   g_e      = 1 + gm_e alpha(t);  G_e = g_e I + (1 - g_e) n_e n_e^T;  det G = g^2
 //   G^-1     = (1/g) I + (1 - 1/g) n n^T
+// Regional maps (growth.alpha_map / growth.H_map, host/sim/growth_maps.hpp) scale alpha(t) and
+// H(t) per tet by s_alpha_e and s_H_e, the means of the node multipliers over the tet's 4 nodes:
+//   gm_e = grbar_e / (1 + exp(sharpness ((ybar_e / s_H_e) / H(t) - 1)))
+//   g_e  = 1 + gm_e (alpha(t) s_alpha_e)
+// The solver folds s_H_e into its stored ybar_e once; only the alpha scaling is a per-step
+// operation (factor_scaled). With s = 1 both are exact: bits as without a map.
 // Lengths in normalised units (largest half-extent of the brain = 1); t dimensionless.
 #include <Eigen/Dense>
 #include <cmath>
@@ -51,6 +57,9 @@ struct GrowthKinematics {
   }
   /// Tangential growth factor g = 1 + gm alpha(t).
   CF_SIMD_INLINE real_t factor(real_t gm) const { return 1.0 + gm * alpha; }
+  /// g = 1 + gm (alpha(t) s) with the tet's alpha multiplier s (regional map); s = 1 gives
+  /// factor(gm)'s bits (alpha * 1 = alpha exactly).
+  CF_SIMD_INLINE real_t factor_scaled(real_t gm, real_t s) const { return 1.0 + gm * (alpha * s); }
   /// Growth factor along the normal, g_n.
   CF_SIMD_INLINE real_t normal_factor(real_t g) const { return 1.0 + iso * (g - 1.0); }
   /// det G = g^2 g_n (grown reference volume V0g = det G V0).

@@ -41,6 +41,15 @@ GrowthSolver::GrowthSolver(const SolverMesh& m, const SolverParams& params) : p_
     throw std::invalid_argument("solver mesh: x0 must be #N x 3 and tets #T x 4, both non-empty");
   if (m.depth.size() != N || m.gr.size() != N || m.node_normal.size() != 3 * N)
     throw std::invalid_argument("solver mesh: depth, gr (#N) and node_normal (#N x 3) must match the node count");
+  if ((!m.alpha_scale.empty() && m.alpha_scale.size() != N) || (!m.H_scale.empty() && m.H_scale.size() != N))
+    throw std::invalid_argument("solver mesh: alpha_scale and H_scale must be empty or #N");
+  for (size_t i = 0; i < m.H_scale.size(); ++i)
+    if (!(m.H_scale[i] > 0 && std::isfinite(m.H_scale[i])))
+      throw std::invalid_argument("solver mesh: H_scale of node " + std::to_string(i) + " is not a finite value > 0");
+  for (size_t i = 0; i < m.alpha_scale.size(); ++i)
+    if (!(m.alpha_scale[i] >= 0 && std::isfinite(m.alpha_scale[i])))
+      throw std::invalid_argument("solver mesh: alpha_scale of node " + std::to_string(i) +
+                                  " is not a finite value >= 0");
   for (index_t i : m.tets)
     if (i < 0 || i >= nn_)
       throw std::invalid_argument("solver mesh: tet node index out of range: " + std::to_string(i));
@@ -69,10 +78,11 @@ GrowthSolver::GrowthSolver(const SolverMesh& m, const SolverParams& params) : p_
   grbar_.resize(T);
   g_.assign(T, 1.0);
   gm_.assign(T, 0.0);
+  if (!m.alpha_scale.empty()) alpha_scale_.resize(T);
   for (size_t k = 0; k < T; ++k) {
     const size_t e = static_cast<size_t>(sched_.perm[k]);
     Vec3 X[4], nsum = Vec3::Zero(), nfirst = Vec3::Zero();
-    real_t ysum = 0, gsum = 0;
+    real_t ysum = 0, gsum = 0, asum = 0, hsum = 0;
     for (int a = 0; a < 4; ++a) {
       const index_t n = m.tets[4 * e + static_cast<size_t>(a)];
       tets_[4 * k + static_cast<size_t>(a)] = n;
@@ -84,6 +94,8 @@ GrowthSolver::GrowthSolver(const SolverMesh& m, const SolverParams& params) : p_
       nsum += nn;
       ysum += m.depth[static_cast<size_t>(n)];
       gsum += m.gr[static_cast<size_t>(n)];
+      if (!m.alpha_scale.empty()) asum += m.alpha_scale[static_cast<size_t>(n)];
+      if (!m.H_scale.empty()) hsum += m.H_scale[static_cast<size_t>(n)];
     }
     Mat3 A0;
     A0.col(0) = X[1] - X[0];
@@ -103,6 +115,11 @@ GrowthSolver::GrowthSolver(const SolverMesh& m, const SolverParams& params) : p_
     for (int c = 0; c < 3; ++c) nrm_[static_cast<size_t>(c) * T + k] = n(c);
     ybar_[k] = ysum / 4;
     grbar_[k] = gsum / 4;
+    // Regional maps (growth_law.hpp): the tet's multipliers are the means over its 4 nodes; the
+    // H multiplier is folded into the depth (ybar / (H s_H) = (ybar / s_H) / H). A mean of 1
+    // is exactly 1 and ybar / 1 = ybar: a uniform map of 1 keeps the bits of a run without one.
+    if (!m.H_scale.empty()) ybar_[k] = ybar_[k] / (hsum / 4);
+    if (!m.alpha_scale.empty()) alpha_scale_[k] = asum / 4;
   }
 
   x_ = m.x0;
@@ -222,25 +239,32 @@ struct ElemKernels {
   ForcesBatchFn forces;
 };
 
-template <class Law, ScatterMode M>
+template <class Law, ScatterMode M, bool ScaledAlpha>
 ElemKernels elem_kernels_for(KernelIsa isa) {
   switch (isa) {
     case KernelIsa::Avx512:
-      return {kavx512::volumes_for_elem_batch_entry<M>, kavx512::forces_for_elem_batch_entry<Law, M>};
+      return {kavx512::volumes_for_elem_batch_entry<M, ScaledAlpha>, kavx512::forces_for_elem_batch_entry<Law, M>};
     case KernelIsa::Avx2:
-      return {kavx2::volumes_for_elem_batch_entry<M>, kavx2::forces_for_elem_batch_entry<Law, M>};
+      return {kavx2::volumes_for_elem_batch_entry<M, ScaledAlpha>, kavx2::forces_for_elem_batch_entry<Law, M>};
     case KernelIsa::Baseline:
       break;
   }
-  return {kbase::volumes_for_elem_batch_entry<M>, kbase::forces_for_elem_batch_entry<Law, M>};
+  return {kbase::volumes_for_elem_batch_entry<M, ScaledAlpha>, kbase::forces_for_elem_batch_entry<Law, M>};
+}
+
+template <class Law, bool ScaledAlpha>
+ElemKernels elem_kernels_for_mode(KernelIsa isa, ScatterMode mode) {
+  return mode == ScatterMode::Atomic ? elem_kernels_for<Law, ScatterMode::Atomic, ScaledAlpha>(isa)
+                                     : elem_kernels_for<Law, ScatterMode::Direct, ScaledAlpha>(isa);
 }
 
 /// The kernels of one evaluation. Thread buffers are plain adds into the thread's own arrays.
-ElemKernels select_elem_kernels(KernelIsa isa, ScatterMode mode, const MaterialParams& m) {
+/// scaled_alpha: a regional alpha map is present (the volume kernel reads ElemArrays::alpha_scale);
+/// without one the kernels are those of a build without maps.
+ElemKernels select_elem_kernels(KernelIsa isa, ScatterMode mode, const MaterialParams& m, bool scaled_alpha) {
   return with_material_law(m, [&](auto law) {
     using Law = decltype(law);
-    return mode == ScatterMode::Atomic ? elem_kernels_for<Law, ScatterMode::Atomic>(isa)
-                                       : elem_kernels_for<Law, ScatterMode::Direct>(isa);
+    return scaled_alpha ? elem_kernels_for_mode<Law, true>(isa, mode) : elem_kernels_for_mode<Law, false>(isa, mode);
   });
 }
 
@@ -310,9 +334,10 @@ GrowthSolver::StepContext GrowthSolver::make_step_context(bool update) {
   c.contact = contact_.enabled();
   c.nthreads = threads_for_run();
   c.mode = scatter_mode(p_.scatter);
-  c.kernels = select_elem_kernels(isa_, c.mode, p_.law);
+  c.kernels = select_elem_kernels(isa_, c.mode, p_.law, !alpha_scale_.empty());
   c.elems = {tets_.data(), a0inv_.data(),           v0_.data(), nrm_.data(), ybar_.data(), grbar_.data(), g_.data(),
              gm_.data(),   static_cast<size_t>(nt_)};
+  if (!alpha_scale_.empty()) c.elems.alpha_scale = alpha_scale_.data();
   c.physics = {p_.law, ShearModulus{p_.mu_gray, p_.mu_white}, GrowthKinematics::at(p_.growth, p_.growth_mode, t_)};
   c.w = cur_ ^ 1;
   c.vn = vn_[c.w].data();
@@ -675,10 +700,10 @@ size64_t estimate_solver_bytes(index_t nodes, index_t tets, index_t surface_vert
 
 size64_t GrowthSolver::state_bytes() const {
   auto v = [](const auto& c) { return static_cast<size64_t>(c.size() * sizeof(c[0])); };
-  return v(tets_) + v(a0inv_) + v(v0_) + v(nrm_) + v(ybar_) + v(grbar_) + v(g_) + v(gm_) + v(x_) + v(v_) + v(f_[0]) +
-         v(f_[1]) + v(vn_[0]) + v(vn_[1]) + v(vn0_[0]) + v(vn0_[1]) + v(jn_) + v(gr_) + v(blk_inv_) + v(blk_deg_) +
-         v(tbuf_) + v(sched_.perm) + v(sched_.block_begin) + v(sched_.colour_begin) + v(sched_.colour_blocks) +
-         contact_.bytes();
+  return v(tets_) + v(a0inv_) + v(v0_) + v(nrm_) + v(ybar_) + v(grbar_) + v(g_) + v(gm_) + v(alpha_scale_) + v(x_) +
+         v(v_) + v(f_[0]) + v(f_[1]) + v(vn_[0]) + v(vn_[1]) + v(vn0_[0]) + v(vn0_[1]) + v(jn_) + v(gr_) + v(blk_inv_) +
+         v(blk_deg_) + v(tbuf_) + v(sched_.perm) + v(sched_.block_begin) + v(sched_.colour_begin) +
+         v(sched_.colour_blocks) + contact_.bytes();
 }
 
 }  // namespace cf

@@ -9,7 +9,9 @@
 //                     A0 = [X1-X0, X2-X0, X3-X0]
 //     v0_     T       rest volume det(A0)/6 > 0
 //     nrm_    3 x T   growth normal n_e (unit), component-major
-//     ybar_, grbar_ T mean depth / mean core mask of the 4 nodes
+//     ybar_, grbar_ T mean depth / mean core mask of the 4 nodes; with an H map ybar_ is the
+//                     mean depth divided by the mean H multiplier of the 4 nodes
+//     alpha_scale_  T mean alpha multiplier of the 4 nodes (regional alpha map; empty without)
 //   per tet, per step: g_ (tangential growth factor), gm_ (cortex indicator)
 //   per node: x_, v_ N x 3 row-major; f_, vn_, vn0_ (force, current / grown reference nodal
 //             volume) in two buffers (the step zeroes the next step's buffer in its node update,
@@ -83,6 +85,11 @@ struct SolverMesh {
   std::vector<real_t> node_normal;    ///< #N x 3  N0[csn_i], unit outward normal of the nearest surface vertex
   std::vector<index_t> surf_to_node;  ///< #S  volume node of each surface vertex
   std::vector<index_t> surf_faces;    ///< #F x 3 surface-vertex ids, outward (ccw from outside)
+  /// Regional growth (growth_law.hpp; host/sim/growth_maps.hpp fills them): per node the
+  /// multiplier of alpha(t) (>= 0) and of H(t) (> 0), or empty for none. Empty arrays select
+  /// the code path of a solver without maps (bitwise the same results).
+  std::vector<real_t> alpha_scale;  ///< #N or empty
+  std::vector<real_t> H_scale;      ///< #N or empty
 };
 
 /// Counters of the last force evaluation / step.
@@ -211,6 +218,7 @@ class GrowthSolver {
   // per tet (schedule order)
   std::vector<index_t> tets_;
   std::vector<real_t> a0inv_, v0_, nrm_, ybar_, grbar_, g_, gm_;
+  std::vector<real_t> alpha_scale_;  // empty: no regional alpha map
   // per node; f_, vn_, vn0_ double-buffered: [cur_] holds the last evaluation
   std::vector<real_t> x_, v_, jn_, gr_;
   std::vector<real_t> f_[2], vn_[2], vn0_[2];

@@ -15,17 +15,20 @@
 
 #include "host/core/error.hpp"
 #include "host/core/input_file.hpp"
+#include "host/sim/run_identity.hpp"
 
 namespace cf {
 
 namespace {
 
-enum class Kind { Real, Bool, Int, String };
+// LabelTable: a TOML table { <integer label> = <number>, ... } (std::map<long long, double>);
+// IntList: a TOML array of integers (std::vector<long long>).
+enum class Kind { Real, Bool, Int, String, LabelTable, IntList };
 
 struct Entry {
   std::string section, key;
   Kind kind;
-  std::function<void*(SimConfig&)> field;  // real_t*, bool*, index_t*, or nullptr for strings
+  std::function<void*(SimConfig&)> field;  // real_t*, bool*, index_t*, map*, vector*, or nullptr for strings
   // strings: get/set through these
   std::function<std::string(const SimConfig&)> get_str;
   std::function<bool(SimConfig&, const std::string&)> set_str;
@@ -37,6 +40,15 @@ struct Entry {
 // The law keys are recorded only for a law other than the default neo-Hookean one: the
 // resolved config of a neo-Hookean run lists the keys it always had.
 bool non_default_law(const SimConfig& c) { return c.solver.law.kind != MaterialLaw::NeoHookean; }
+// The regional-growth keys are recorded only when they act: a run without maps records the
+// keys it always had.
+bool has_maps(const SimConfig& c) { return c.maps.any(); }
+bool has_alpha_map(const SimConfig& c) { return c.maps.alpha.set(); }
+bool has_alpha_labels(const SimConfig& c) { return !c.maps.alpha.labels.empty(); }
+bool has_H_map(const SimConfig& c) { return c.maps.H.set(); }
+bool has_H_labels(const SimConfig& c) { return !c.maps.H.labels.empty(); }
+bool has_mask(const SimConfig& c) { return !c.maps.mask.empty(); }
+bool has_mask_labels(const SimConfig& c) { return !c.maps.mask_labels.empty(); }
 
 const std::vector<Entry>& table() {
   static const std::vector<Entry> t = [] {
@@ -82,6 +94,40 @@ const std::vector<Entry>& table() {
                    return true;
                  },
                  "tangential, isotropic"});
+    // Regional growth maps (host/sim/growth_maps.hpp). Paths in a config file are relative to
+    // its folder (resolve_map_paths); from --set, to the working directory.
+    auto P = [&](const char* k, std::string GrowthMapsConfig::*sp, bool (*rec)(const SimConfig&)) {
+      v.push_back({"growth", k, Kind::String, nullptr, [sp](const SimConfig& c) { return c.maps.*sp; },
+                   [sp](SimConfig& c, const std::string& x) {
+                     c.maps.*sp = x;
+                     return true;
+                   },
+                   "a file path", rec});
+    };
+    auto M = [&](const char* k, GrowthMapSource GrowthMapsConfig::*src, bool (*rec)(const SimConfig&),
+                 bool (*rec_labels)(const SimConfig&), const std::string& labels_key) {
+      v.push_back({"growth", k, Kind::String, nullptr, [src](const SimConfig& c) { return (c.maps.*src).path; },
+                   [src](SimConfig& c, const std::string& x) {
+                     (c.maps.*src).path = x;
+                     return true;
+                   },
+                   "a file path", rec});
+      v.push_back({"growth", labels_key, Kind::LabelTable,
+                   [src](SimConfig& c) -> void* { return &(c.maps.*src).labels; }, nullptr, nullptr, "", rec_labels});
+    };
+    M("alpha_map", &GrowthMapsConfig::alpha, has_alpha_map, has_alpha_labels, "alpha_map_labels");
+    M("H_map", &GrowthMapsConfig::H, has_H_map, has_H_labels, "H_map_labels");
+    R("growth", "map_smoothing_radius", [](SimConfig& c) { return &c.maps.smoothing_radius; });
+    v.back().recorded = has_maps;
+    v.push_back({"growth", "map_vertex_order", Kind::String, nullptr,
+                 [](const SimConfig& c) { return std::string(map_vertex_order_name(c.maps.order)); },
+                 [](SimConfig& c, const std::string& x) { return parse_map_vertex_order(x, &c.maps.order); },
+                 "input, result", has_maps});
+    P("no_growth_mask", &GrowthMapsConfig::mask, has_mask);
+    v.push_back({"growth", "no_growth_mask_labels", Kind::IntList,
+                 [](SimConfig& c) -> void* { return &c.maps.mask_labels; }, nullptr, nullptr, "", has_mask_labels});
+    R("growth", "no_growth_mask_threshold", [](SimConfig& c) { return &c.maps.mask_threshold; });
+    v.back().recorded = has_mask;
     B("core", "enabled", [](SimConfig& c) { return &c.core.enabled; });
     R("core", "cx", [](SimConfig& c) { return &c.core.cx; });
     R("core", "sx", [](SimConfig& c) { return &c.core.sx; });
@@ -140,12 +186,109 @@ void validate(const SimConfig& c, const std::string& source) {
   if (c.solver.dt < 0) bad("mechanics.dt must be >= 0 (0: use the formula)");
   if (c.solver.gamma < 0) bad("mechanics.gamma must be >= 0");
   if (!(c.solver.growth.H0 > 0)) bad("growth.H0 must be > 0");
+  if (!(c.maps.smoothing_radius >= 0)) bad("growth.map_smoothing_radius must be >= 0 (0: no smoothing)");
+  if (!c.maps.alpha.labels.empty() && !c.maps.alpha.set())
+    bad("growth.alpha_map_labels is given without growth.alpha_map (the label file it applies to)");
+  if (!c.maps.H.labels.empty() && !c.maps.H.set())
+    bad("growth.H_map_labels is given without growth.H_map (the label file it applies to)");
+  if (!c.maps.mask_labels.empty() && c.maps.mask.empty())
+    bad("growth.no_growth_mask_labels is given without growth.no_growth_mask (the label file it applies to)");
+  for (const auto& [label, m] : c.maps.alpha.labels)
+    if (!(m >= 0)) bad(fmt::format("growth.alpha_map_labels: label {} has multiplier {}; it must be >= 0", label, m));
+  for (const auto& [label, m] : c.maps.H.labels)
+    if (!(m > 0)) bad(fmt::format("growth.H_map_labels: label {} has multiplier {}; it must be > 0", label, m));
   if (!(c.core.r_out > c.core.r_in)) bad("core.r_out must be > core.r_in");
   if (!(c.solver.contact.hs_factor > c.solver.contact.hc_factor && c.solver.contact.hc_factor > 0))
     bad("contact.hs_factor must be > contact.hc_factor > 0");
   if (c.solver.contact.kc_factor < 0) bad("contact.kc_factor must be >= 0");
   if (!(c.runaway_cells_per_step > 0)) bad("solver.runaway_cells_per_step must be > 0");
   if (c.solver.block_size <= 0) bad("solver.block_size must be > 0");
+}
+
+// A LabelTable or IntList value from its TOML node; returns "" or what the value must be.
+std::string set_composite(const Entry& e, const toml::node& val, SimConfig& cfg) {
+  if (e.kind == Kind::LabelTable) {
+    const toml::table* t = val.as_table();
+    if (!t) return "a table of integer labels to multipliers, e.g. { 1 = 2.0, 2 = 0.5 }";
+    std::map<long long, double> out;
+    for (const auto& [k, x] : *t) {
+      const std::string key(k.str());
+      long long label = 0;
+      const auto r = std::from_chars(key.data(), key.data() + key.size(), label);
+      if (r.ec != std::errc() || r.ptr != key.data() + key.size())
+        return "a table whose keys are integer labels ('" + key + "' is not an integer)";
+      const auto d = x.value<double>();
+      if (!d || !std::isfinite(*d)) return "a table whose values are finite numbers (label " + key + ")";
+      out[label] = *d;
+    }
+    *static_cast<std::map<long long, double>*>(e.field(cfg)) = std::move(out);
+    return {};
+  }
+  const toml::array* a = val.as_array();
+  if (!a) return "an array of integers, e.g. [0, 5]";
+  std::vector<long long> out;
+  for (const auto& x : *a) {
+    const auto i = x.as_integer();
+    if (!i) return "an array of integers";
+    out.push_back(i->get());
+  }
+  *static_cast<std::vector<long long>*>(e.field(cfg)) = std::move(out);
+  return {};
+}
+
+// Map paths given in a config FILE are relative to that file's folder; stored absolute, so the
+// resolved config names the same file from any working directory.
+void resolve_map_paths(const toml::table& root, const std::string& source, SimConfig& cfg) {
+  const toml::table* g = root["growth"].as_table();
+  if (!g) return;
+  std::error_code ec;
+  const bool from_file = std::filesystem::is_regular_file(source, ec);
+  const std::filesystem::path dir = from_file ? std::filesystem::path(source).parent_path() : std::filesystem::path();
+  auto fix = [&](const char* key, std::string& p) {
+    if (!g->contains(key) || p.empty()) return;
+    std::filesystem::path q(p);
+    if (q.is_relative()) q = dir / q;
+    p = std::filesystem::absolute(q, ec).lexically_normal().string();
+    if (ec) p = q.lexically_normal().string();
+  };
+  fix("alpha_map", cfg.maps.alpha.path);
+  fix("H_map", cfg.maps.H.path);
+  fix("no_growth_mask", cfg.maps.mask);
+}
+
+void absolute_map_paths(SimConfig& cfg) {
+  for (std::string* p : {&cfg.maps.alpha.path, &cfg.maps.H.path, &cfg.maps.mask}) {
+    if (p->empty() || std::filesystem::path(*p).is_absolute()) continue;
+    std::error_code ec;
+    const std::filesystem::path q = std::filesystem::absolute(*p, ec);
+    if (!ec) *p = q.lexically_normal().string();
+  }
+}
+
+std::string label_table_toml(const std::map<long long, double>& m) {
+  std::string s = "{";
+  for (const auto& [k, x] : m) s += fmt::format("{} {} = {}", s.size() > 1 ? "," : "", k, x);
+  return s + " }";
+}
+
+std::string int_list_toml(const std::vector<long long>& v) {
+  std::string s = "[";
+  for (size_t k = 0; k < v.size(); ++k) s += fmt::format("{}{}", k ? ", " : "", v[k]);
+  return s + "]";
+}
+
+// TOML string with the characters a path may hold escaped (basic string).
+std::string toml_quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\')
+      out += '\\', out += c;
+    else if (static_cast<unsigned char>(c) < 0x20)
+      out += fmt::format("\\u{:04x}", static_cast<unsigned>(static_cast<unsigned char>(c)));
+    else
+      out += c;
+  }
+  return out + "\"";
 }
 
 }  // namespace
@@ -220,9 +363,14 @@ void apply_toml_table(const toml::table& root, const std::string& source, SimCon
             type_error("a string");
           }
           break;
+        case Kind::LabelTable:
+        case Kind::IntList:
+          if (std::string why = set_composite(*e, val, cfg); !why.empty()) type_error(why.c_str());
+          break;
       }
     }
   }
+  resolve_map_paths(root, source, cfg);
   validate(cfg, source);
 }
 
@@ -279,7 +427,21 @@ void apply_config_assignment(const std::string& a, SimConfig& cfg) {
     }
     case Kind::String:
       if (!e->set_str(cfg, value)) bad(("one of " + e->allowed).c_str());
+      absolute_map_paths(cfg);  // --set paths are relative to the working directory
       break;
+    case Kind::LabelTable:
+    case Kind::IntList: {
+      toml::table t;
+      try {
+        t = toml::parse("v = " + value, "--set");
+      } catch (const toml::parse_error&) {
+        bad(e->kind == Kind::LabelTable ? "a TOML inline table, e.g. {1=2.0,2=0.5}" : "a TOML array, e.g. [0,5]");
+      }
+      const toml::node* node = t.get("v");
+      if (!node) bad("a single TOML value");
+      if (std::string why = set_composite(*e, *node, cfg); !why.empty()) bad(why.c_str());
+      break;
+    }
   }
   validate(cfg, "--set " + a);
 }
@@ -304,7 +466,14 @@ std::string sim_config_to_toml(const SimConfig& c0) {
         out += fmt::format("{} = {}\n", e.key, *static_cast<index_t*>(e.field(c)));
         break;
       case Kind::String:
-        out += fmt::format("{} = \"{}\"\n", e.key, e.get_str(c));
+        out += fmt::format("{} = {}\n", e.key, toml_quoted(e.get_str(c)));
+        break;
+      case Kind::LabelTable:
+        out +=
+            fmt::format("{} = {}\n", e.key, label_table_toml(*static_cast<std::map<long long, double>*>(e.field(c))));
+        break;
+      case Kind::IntList:
+        out += fmt::format("{} = {}\n", e.key, int_list_toml(*static_cast<std::vector<long long>*>(e.field(c))));
         break;
     }
   }
@@ -329,9 +498,34 @@ std::string sim_config_to_json(const SimConfig& c0) {
       case Kind::String:
         j[e.section][e.key] = e.get_str(c);
         break;
+      case Kind::LabelTable: {
+        nlohmann::ordered_json t = nlohmann::ordered_json::object();
+        for (const auto& [k, x] : *static_cast<std::map<long long, double>*>(e.field(c))) t[std::to_string(k)] = x;
+        j[e.section][e.key] = t;
+        break;
+      }
+      case Kind::IntList:
+        j[e.section][e.key] = *static_cast<std::vector<long long>*>(e.field(c));
+        break;
     }
   }
   j["derived"]["dt"] = c.solver.time_step();
+  // The content of every map file, so the run identity (host/sim/run_identity.hpp) tells an
+  // edited map from the one a checkpoint was computed with.
+  auto digest = [&](const char* key, const std::string& path) {
+    if (path.empty()) return;
+    std::string d;
+    try {
+      const std::string bytes = read_input_file(path, "growth map");
+      d = fnv1a64_hex(bytes.data(), bytes.size());
+    } catch (const Error&) {
+      d = "unreadable";
+    }
+    j["derived"][std::string(key) + "_digest"] = d;
+  };
+  digest("alpha_map", c.maps.alpha.path);
+  digest("H_map", c.maps.H.path);
+  digest("no_growth_mask", c.maps.mask);
   return j.dump(2);
 }
 

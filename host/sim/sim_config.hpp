@@ -10,7 +10,12 @@
 //               law ["neo-hookean" | "mooney-rivlin"], mr_beta [0] (Mooney-Rivlin C2/(C1+C2),
 //               in [0, 1]; both recorded in the resolved config only for a non-neo-Hookean law)
 //   [growth]    enabled [true], alpha0 [0], alpha1 [1.829], H0 [0.042], H1 [0.01],
-//               sharpness [10], mode ["tangential" | "isotropic"]
+//               sharpness [10], mode ["tangential" | "isotropic"],
+//               regional maps (host/sim/growth_maps.hpp; recorded only when a map is given):
+//               alpha_map [""], alpha_map_labels [{}], H_map [""], H_map_labels [{}],
+//               map_smoothing_radius [0], map_vertex_order ["input" | "result"],
+//               no_growth_mask [""], no_growth_mask_labels [[]], no_growth_mask_threshold [0.5];
+//               map paths in a config file are relative to its folder and stored absolute
 //   [core]      enabled [true], cx [0.1], sx [0.714], cz [-0.05], r_in [0.5], r_out [0.6]
 //   [contact]   enabled [true], hs_factor [0.6], hc_factor [0.2], kc_factor [10],
 //               gate_by_core [true], exclude_rest_pairs [true], midplane [false],

@@ -110,6 +110,17 @@ SolverMesh build_solver_mesh(const TetMesh& mesh, const TetSurface& surf, SimCon
     for (int d = 0; d < 3; ++d)
       m.node_normal[3 * static_cast<size_t>(i) + d] = surf.vertex_normals(csn[static_cast<size_t>(i)].v, d);
   }
+  if (cfg.maps.any()) {
+    NodeGrowthMaps gm = build_node_growth_maps(cfg.maps, mesh, surf, csn);
+    m.alpha_scale = std::move(gm.alpha_scale);
+    m.H_scale = std::move(gm.H_scale);
+    inf.has_maps = true;
+    inf.masked_vertices = gm.masked_vertices;
+    inf.alpha_scale_min = gm.alpha_min;
+    inf.alpha_scale_max = gm.alpha_max;
+    inf.H_scale_min = gm.H_min;
+    inf.H_scale_max = gm.H_max;
+  }
   m.surf_to_node.resize(surf.surf_to_node.size());
   for (size_t s = 0; s < surf.surf_to_node.size(); ++s) m.surf_to_node[s] = surf.surf_to_node[s].v;
   m.surf_faces.resize(3 * static_cast<size_t>(surf.surface.F.rows()));
@@ -139,7 +150,7 @@ SolverMesh build_solver_mesh(const TetMesh& mesh, const TetSurface& surf, SimCon
   const real_t H0 = cfg.solver.growth.H(0.0);
   // Folds need the cortex resolved by about 1.5 surface elements across H (wavelength 4-6 H):
   // the embedded default mesh (edges 0.028 = H/1.5, a = 0.0224) folds to GI 1.56 by t = 0.49.
-  inf.cortex_unresolved = H0 < 1.5 * cfg.solver.a;
+  inf.cortex_unresolved = H0 * inf.H_scale_min < 1.5 * cfg.solver.a;
   if (info) *info = inf;
   return m;
 }
@@ -148,14 +159,17 @@ namespace {
 // Setup warnings are about the mesh and the configuration, which the set-up probe, every
 // member of an in-process study and the run itself share: each distinct message is logged once
 // per process.
-void warn_once(const std::string& msg) {
+bool first_time(const std::string& msg) {
   static std::mutex m;
   static std::set<std::string> seen;
-  {
-    const std::lock_guard<std::mutex> lock(m);
-    if (!seen.insert(msg).second) return;
-  }
-  spdlog::warn("{}", msg);
+  const std::lock_guard<std::mutex> lock(m);
+  return seen.insert(msg).second;
+}
+void warn_once(const std::string& msg) {
+  if (first_time(msg)) spdlog::warn("{}", msg);
+}
+void info_once(const std::string& msg) {
+  if (first_time(msg)) spdlog::info("{}", msg);
 }
 }  // namespace
 
@@ -182,11 +196,21 @@ Simulation::Simulation(const TetMesh& mesh, TetSurface surf, const SimConfig& cf
         cfg_.solver.dt_factor));
   }
   if (info_.cortex_unresolved)
-    warn_once(
-        fmt::format("{}: H(0) = {:.3g} spans fewer than 1.5 element layers (1.5 a = {:.3g}); the cortex is "
-                    "not resolved and folds will be few and coarse: refine the mesh near the surface "
-                    "(cortexfold mesh)",
-                    mesh_.source, cfg_.solver.growth.H(0.0), 1.5 * cfg_.solver.a));
+    warn_once(fmt::format(
+        "{}: H(0) = {:.3g}{} spans fewer than 1.5 element layers (1.5 a = {:.3g}); the cortex is "
+        "not resolved and folds will be few and coarse: refine the mesh near the surface "
+        "(cortexfold mesh)",
+        mesh_.source, cfg_.solver.growth.H(0.0) * info_.H_scale_min,
+        info_.H_scale_min != 1.0
+            ? fmt::format(" (the thinnest, H0 x the smallest growth.H_map multiplier {:.3g})", info_.H_scale_min)
+            : std::string(),
+        1.5 * cfg_.solver.a));
+  if (info_.has_maps)
+    info_once(
+        fmt::format("{}: regional growth: alpha multiplier in [{:.4g}, {:.4g}] ({} surface vertices masked), "
+                    "H multiplier in [{:.4g}, {:.4g}], smoothing radius {:.4g}",
+                    mesh_.source, info_.alpha_scale_min, info_.alpha_scale_max, info_.masked_vertices,
+                    info_.H_scale_min, info_.H_scale_max, cfg_.maps.smoothing_radius));
 }
 
 void Simulation::check_step_or_throw() const {

@@ -9,7 +9,9 @@
 //   csn[i]    nearest surface vertex (SurfVertId)
 //   gr[i]     core mask in [0, 1] (CoreMask; all 1 when disabled)
 //   N0        #S x 3 area-weighted outward unit vertex normals of the reference surface
-// and hands the kernel a SolverMesh with node_normal[i] = N0[csn[i]].
+// and hands the kernel a SolverMesh with node_normal[i] = N0[csn[i]]. With regional growth
+// maps (SimConfig::maps, growth_maps.hpp) also alpha_scale[i] / H_scale[i] = the smoothed map
+// value at csn[i].
 // Units: normalised lengths (largest half-extent 1), model time t.
 #include <cstdint>
 #include <string>
@@ -17,6 +19,7 @@
 
 #include "host/mesh/surface_mesh.hpp"
 #include "host/mesh/tet_mesh.hpp"
+#include "host/sim/growth_maps.hpp"
 #include "kernels/solver.hpp"
 
 namespace cf {
@@ -35,6 +38,8 @@ struct SimConfig {
   /// Blow-up guard: a step whose max speed exceeds runaway_cells_per_step * a / dt (a node
   /// moving that many mesh spacings in one step) raises NumericalError.
   real_t runaway_cells_per_step = 0.5;
+  /// Regional growth: alpha and H multipliers from surface maps, no-growth mask (none by default).
+  GrowthMapsConfig maps{};
 };
 
 /// Depth of every node (#N) to the surface and the nearest surface vertex (#N).
@@ -52,6 +57,11 @@ struct SimSetupInfo {
   StableStepReport stable{};       ///< stable step from element altitudes
   bool dt_above_stable = false;    ///< dt > stable.dt_cfl (warned)
   bool cortex_unresolved = false;  ///< H(0) < 1.5 a (warned)
+  /// Regional maps as read (multiplier ranges over the surface, masked vertices); default
+  /// values (ranges 1, 0 masked) without maps.
+  bool has_maps = false;
+  index_t masked_vertices = 0;
+  double alpha_scale_min = 1, alpha_scale_max = 1, H_scale_min = 1, H_scale_max = 1;
 };
 
 /// Builds the kernel input from the mesh and its extracted surface.

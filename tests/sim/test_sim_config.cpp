@@ -49,7 +49,7 @@ TEST(SimConfig, SetAssignmentAndTomlRoundTrip) {
   apply_toml_text(t, "roundtrip", d);
   EXPECT_EQ(sim_config_to_toml(d), t);
   EXPECT_EQ(sim_config_to_json(d), sim_config_to_json(c));
-  EXPECT_EQ(sim_config_keys().size(), 38u);  // the keys listed in sim_config.hpp
+  EXPECT_EQ(sim_config_keys().size(), 47u);  // the keys listed in sim_config.hpp
 }
 
 }  // namespace
