@@ -70,9 +70,9 @@ TEST(GrowthMapsFold, DoubledAlphaOnOneHalfFoldsThatHalfMore) {
   spec.a = 1.0;
   spec.b = 0.8;
   spec.c = 0.65;
-  spec.h = 0.05;
-  spec.h_core = 0.15;
-  spec.fine_depth = 0.15;
+  spec.h = 0.06;
+  spec.h_core = 0.18;
+  spec.fine_depth = 0.18;
   spec.grade_width = 0.2;
   spec.algorithm3d = 1;  // Delaunay: deterministic
   TetMesh mesh = generate_ellipsoid(spec);
@@ -85,10 +85,10 @@ TEST(GrowthMapsFold, DoubledAlphaOnOneHalfFoldsThatHalfMore) {
   const std::string map = (test::scratch_dir("growth_maps_fold") / "alpha_half.func.gii").string();
   write_gifti_textures({SurfaceTexture{"alpha", v}}, map);
   SimConfig cfg;
-  cfg.solver.growth.H0 = 0.07;  // resolved by the coarser mesh (>= 1.5 a)
+  cfg.solver.growth.H0 = 0.08;  // resolved by the coarser mesh (>= 1.5 a)
   cfg.maps.alpha.path = map;
   cfg.maps.order = MapVertexOrder::Result;
-  cfg.maps.smoothing_radius = 0.05;
+  cfg.maps.smoothing_radius = 0.06;
   Simulation sim(mesh, surf, cfg);
   const MatX3r rest = surf.surface.V;
   const HalfStats s0 = half_stats(sim.current_surface(), rest);
