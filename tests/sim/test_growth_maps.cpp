@@ -265,7 +265,9 @@ TEST(GrowthMaps, SmoothingIsAGaussianAverageWithinTheRadius) {
     ASSERT_GE(sm[k], 1.0);
     ASSERT_LE(sm[k], 2.0);
     const double x = s.V(static_cast<Eigen::Index>(k), 0);
-    if (std::abs(x) > r) ASSERT_EQ(sm[k], step[k]) << "vertex " << k << " is farther than r from the step";
+    if (std::abs(x) > r) {
+      ASSERT_EQ(sm[k], step[k]) << "vertex " << k << " is farther than r from the step";
+    }
   }
   // one vertex by hand: sum w v / sum w, w = exp(-d^2 / (2 (r/2)^2)), over |d| <= r
   const Eigen::Index v0 = 0;
