@@ -433,7 +433,8 @@ void apply_config_assignment(const std::string& a, SimConfig& cfg) {
     case Kind::IntList: {
       toml::table t;
       try {
-        t = toml::parse("v = " + value, "--set");
+        const std::string text = "v = " + value;
+        t = toml::parse(std::string_view(text), std::string_view("--set"));
       } catch (const toml::parse_error&) {
         bad(e->kind == Kind::LabelTable ? "a TOML inline table, e.g. {1=2.0,2=0.5}" : "a TOML array, e.g. [0,5]");
       }
