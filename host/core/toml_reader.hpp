@@ -32,6 +32,8 @@ class StrictTable {
   void get(const std::string& key, std::vector<std::string>& out);
 
   bool has(const std::string& key) const;
+  /// Marks `key` as read by another reader (finish() accepts it).
+  void skip(const std::string& key) { used_.insert(key); }
   /// A sub-table (absent: an empty table). Marks the key as read.
   StrictTable sub(const std::string& key);
   /// Throws UsageError for the first key that no get()/sub() read.

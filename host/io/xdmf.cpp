@@ -1,5 +1,4 @@
 #include "host/io/xdmf.hpp"
-#include "host/io/xdmf_physical.hpp"
 
 #include <cstdio>
 #include <sstream>
@@ -7,6 +6,7 @@
 
 #include "host/core/atomic_file.hpp"
 #include "host/io/io_detail.hpp"
+#include "host/io/xdmf_physical.hpp"
 
 namespace cf {
 namespace fs = std::filesystem;

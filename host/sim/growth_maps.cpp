@@ -29,7 +29,7 @@ std::string lower(std::string s) {
 }
 
 // nanoflann adaptor over the rows of a #n x 3 row-major matrix.
-struct RowCloud {
+struct MapRowCloud {
   const MatX3r* m;
   size_t kdtree_get_point_count() const { return static_cast<size_t>(m->rows()); }
   real_t kdtree_get_pt(size_t i, size_t d) const {
@@ -40,8 +40,8 @@ struct RowCloud {
     return false;
   }
 };
-using RowTree =
-    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<real_t, RowCloud>, RowCloud, 3, index_t>;
+using MapRowTree =
+    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<real_t, MapRowCloud>, MapRowCloud, 3, index_t>;
 
 const char* kOrderHint =
     "a growth map has one value per boundary vertex of the mesh, in the order growth.map_vertex_order names "
@@ -194,8 +194,8 @@ std::vector<double> load_surface_map(const GrowthMapSource& src, const std::stri
 std::vector<double> smooth_surface_values(const MatX3r& V, const std::vector<double>& values, double radius) {
   if (!(radius > 0)) return values;
   const index_t S = static_cast<index_t>(V.rows());
-  RowCloud cloud{&V};
-  RowTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  MapRowCloud cloud{&V};
+  MapRowTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   tree.buildIndex();
   const double sigma = 0.5 * radius, c = 1.0 / (2.0 * sigma * sigma);
   std::vector<double> out(static_cast<size_t>(S));

@@ -411,29 +411,27 @@ void read_axes_grid(StrictTable& grid, const toml::array& arr, const toml::table
 void read_grid_section(StrictTable& top, const toml::table& root, StudyConfig& c) {
   top.sub("grid");  // a [grid] that is not a table is refused here
   // [[grid.axis]] (an array of tables) and [grid.reference] (dotted model keys) are read from
-  // the TOML tree; the rest of [grid] strictly.
-  toml::table g;
-  if (const toml::table* t = root["grid"].as_table()) g = *t;
-  const toml::node* axis = g.get("axis");
+  // the TOML tree itself, the rest of [grid] strictly. No table is copied: a copied toml::table
+  // loses the source positions that every message names.
+  const toml::table* g = root["grid"].as_table();
+  const toml::node* axis = g ? g->get("axis") : nullptr;
   const toml::array* arr = axis ? axis->as_array() : nullptr;
   if (axis && !arr)
     throw UsageError(fmt::format("{}:{}: grid.axis: expected [[grid.axis]] tables (key = ..., values = [...])",
                                  c.source, axis->source().begin.line));
-  const toml::array axes = arr ? *arr : toml::array{};
-  const toml::node* refn = g.get("reference");
+  const toml::node* refn = g ? g->get("reference") : nullptr;
   if (refn && !refn->as_table())
     throw UsageError(fmt::format("{}:{}: grid.reference: expected a table [grid.reference] of axis key = value",
                                  c.source, refn->source().begin.line));
-  const toml::table reference = refn ? *refn->as_table() : toml::table{};
+  static const toml::table kEmpty;
+  StrictTable grid(g ? *g : kEmpty, c.source, "grid");
   if (arr) {
-    g.erase("axis");
-    g.erase("reference");
-  }
-  StrictTable grid(g, c.source, "grid");
-  if (arr)
-    read_axes_grid(grid, axes, refn ? &reference : nullptr, c);
-  else
+    grid.skip("axis");
+    grid.skip("reference");
+    read_axes_grid(grid, *arr, refn ? refn->as_table() : nullptr, c);
+  } else {
     read_ab_grid(grid, c);
+  }
   grid.finish();
 }
 

@@ -104,7 +104,7 @@ for t, label in ((xt[0], "first"), (xt[-1], "last")):
         check(np.array_equal(srf, vol[s2n]), "surface vertices coincide with their volume nodes")
     else:
         check(ev > 1e-6, "positions at the last step have moved (the geometry follows the time step)")
-        check(np.allclose(vol, xl, rtol=0, atol=1e-9 * scale), "physical xdmf volume = export --volume positions")
+        check(np.allclose(vol, xl, rtol=0, atol=2e-6 * scale), "physical xdmf volume = export --volume positions (2e-6: the reader's float32)")
 sys.stdout.flush()
 # os._exit: ParaView 5.11's teardown under Xvfb may end in a GLX error and exit 1 after all of
 # the above; the verdict is ours.

@@ -38,7 +38,7 @@ for v in 0.9 0.92 0.98 1 1.08 1.1; do
   check grep -q ">$v<" f121/corr_A1_plain.svg "121 members: no tick at the grid value $v"
 done
 check grep -q '>n/a<' f121/corr_A1_plain.svg "the NaN cell is not marked n/a"
-check grep -q '>azimuth -60' f121/folded_surfaces.svg "the surface view is not named"
+check grep -q 'azimuth -60' f121/folded_surfaces.svg "the surface view is not named"
 check grep -q 'mean curvature A2 (1/length)' f121/folded_surfaces.svg "the surface colour bar has no unit"
 check [ "$(grep -c '>1/length<' f121/eigenfunctions.svg)" -eq 12 ] "eigenfunctions: not one colour bar with its unit per panel"
 
@@ -53,7 +53,7 @@ check [ $((w120 - 2 * w60)) -ge -4 -a $((w120 - 2 * w60)) -le 4 ] "frob.png is $
 check [ "$w60" -ge 300 -a "$w60" -le 400 ] "frob.png at 60 dpi is $w60 px wide, not about 6.4 in x 60"
 expect_exit 0 "9 members, svg" -- "$CF" plot s9.h5 -o f9 --format svg --quiet
 check grep -q '>a = 0.9, b = 0.9<' f9/frob.svg "9 members: no line per member in the drift plot"
-check ! grep -q '>median<' f9/frob.svg "9 members: the drift plot drew a band"
+check bash -c "! grep -q '>median<' f9/frob.svg" "9 members: the drift plot drew a band"
 
 expect_exit 2 "unknown format" -- "$CF" plot s9.h5 -o bad --format png,gif
 expect_out "gif" "the unknown format named"

@@ -86,9 +86,10 @@ S = f["grid/member_steps"][()]
 assert np.allclose(dt[4:], dt[0] / np.sqrt(2), rtol=1e-12), dt  # dt ~ sqrt(rho / K)
 assert np.all(dt[:4] == f.attrs["dt"])
 assert np.all(S[:4] == f["steps"][()]), S
-# the same model times at the K = 10 members' own steps
+# the same model times at the K = 10 members' own steps: both the reference's steps (/t) and
+# the members' are the configured times rounded to their own dt, so they agree within half of each
 t = f["t"][()]
-assert np.all(np.abs(S[4:, 1:] * dt[4:, None] - t[1:]) <= 0.5 * dt[4:, None] * (1 + 1e-9)), (S, dt, t)
+assert np.all(np.abs(S[4:, 1:] * dt[4:, None] - t[1:]) <= 0.5 * (dt[4:, None] + dt[0]) * (1 + 1e-9)), (S, dt, t)
 assert np.all(S[4:, -1] > S[0, -1]), S
 m = h5py.File(f"{d}/members/K=10_a=1_alpha1=3.5.h5", "r")
 cfg = json.loads(m["config/json"][()])

@@ -119,7 +119,8 @@ TEST(XdmfInputFrame, FunctionConstantsAreCentreAndScaledRotation) {
   EXPECT_NE(x.find("<Xdmf Version=\"2.0\""), std::string::npos);
   EXPECT_EQ(x.find("GeometryType=\"XYZ\""), std::string::npos);
   // x = 12.25 - s y', y = -30.5 + s x', z = 0.1 + s z': one column each.
-  const std::regex fn(R"(<DataItem ItemType="Function" Function="\$0\+\$1\*\$2" Dimensions="4"><!-- run\.h5:/snapshots/00000([01])/surface_positions -->)");
+  const std::regex fn(
+      R"(<DataItem ItemType="Function" Function="\$0\+\$1\*\$2" Dimensions="4"><!-- run\.h5:/snapshots/00000([01])/surface_positions -->)");
   EXPECT_EQ(std::distance(std::sregex_iterator(x.begin(), x.end(), fn), std::sregex_iterator()), 6);
   EXPECT_NE(x.find(">12.25</DataItem>"), std::string::npos);
   EXPECT_NE(x.find(">-55.000000000000007</DataItem>"), std::string::npos);
