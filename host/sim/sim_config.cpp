@@ -45,8 +45,8 @@ bool non_default_law(const SimConfig& c) { return c.solver.law.kind != MaterialL
 bool has_maps(const SimConfig& c) { return c.maps.any(); }
 bool has_alpha_map(const SimConfig& c) { return c.maps.alpha.set(); }
 bool has_alpha_labels(const SimConfig& c) { return !c.maps.alpha.labels.empty(); }
-bool has_H_map(const SimConfig& c) { return c.maps.H.set(); }
-bool has_H_labels(const SimConfig& c) { return !c.maps.H.labels.empty(); }
+bool has_h_map(const SimConfig& c) { return c.maps.H.set(); }
+bool has_h_labels(const SimConfig& c) { return !c.maps.H.labels.empty(); }
 bool has_mask(const SimConfig& c) { return !c.maps.mask.empty(); }
 bool has_mask_labels(const SimConfig& c) { return !c.maps.mask_labels.empty(); }
 
@@ -116,7 +116,7 @@ const std::vector<Entry>& table() {
                    [src](SimConfig& c) -> void* { return &(c.maps.*src).labels; }, nullptr, nullptr, "", rec_labels});
     };
     M("alpha_map", &GrowthMapsConfig::alpha, has_alpha_map, has_alpha_labels, "alpha_map_labels");
-    M("H_map", &GrowthMapsConfig::H, has_H_map, has_H_labels, "H_map_labels");
+    M("H_map", &GrowthMapsConfig::H, has_h_map, has_h_labels, "H_map_labels");
     R("growth", "map_smoothing_radius", [](SimConfig& c) { return &c.maps.smoothing_radius; });
     v.back().recorded = has_maps;
     v.push_back({"growth", "map_vertex_order", Kind::String, nullptr,

@@ -369,9 +369,12 @@ void read_axes_grid(StrictTable& grid, const toml::array& arr, const toml::table
   // The reference member: [grid.reference], else the base config's values (a = b = 1).
   std::map<std::string, std::pair<double, std::string>> ref;
   if (reference) read_grid_reference(*reference, "", c, ref);
-  for (const auto& [key, vw] : ref)
+  for (const auto& entry : ref) {
+    const std::string& key = entry.first;
     if (std::none_of(c.grid.axes.begin(), c.grid.axes.end(), [&](const GridAxis& a) { return a.key == key; }))
-      throw UsageError(vw.second + ": '" + key + "' is not an axis of the grid (the reference names axis values)");
+      throw UsageError(entry.second.second + ": '" + key +
+                       "' is not an axis of the grid (the reference names axis values)");
+  }
   for (const GridAxis& a : c.grid.axes) {
     const auto it = ref.find(a.key);
     c.grid.reference.push_back(it != ref.end() ? it->second.first : a.perturbation() ? 1.0 : numbers.at(a.key).value);

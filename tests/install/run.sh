@@ -24,6 +24,10 @@ check() {
   local desc="${*: -1}"
   if "${@:1:$#-1}"; then pass_count=$((pass_count + 1)); else echo "FAIL: $desc"; fail=1; fi
 }
+check_not() {  # COMMAND... DESCRIPTION(last): the command must fail (a `!` cannot be passed to check)
+  local desc="${*: -1}"
+  if "${@:1:$#-1}"; then echo "FAIL: $desc"; fail=1; else pass_count=$((pass_count + 1)); fi
+}
 run() {  # DESCRIPTION -- command...: must exit 0 (output shown on failure)
   local desc="$1"; shift 2
   OUT=$("$@" 2>&1); local rc=$?
@@ -55,7 +59,7 @@ check [ ! -e "$P/include/cortexfold/host/cli" ] "the CLI's private headers were 
 missing=$(cd "$P/include/cortexfold" && grep -rhoE '^#include "[^"]+"' . | sed 's/#include "//; s/"$//' | sort -u |
           while read -r h; do [ -f "$h" ] || echo "$h"; done)
 check [ -z "$missing" ] "installed headers include files that are not installed: $missing"
-check ! grep -rq "$SRC\|$BUILD" "$P/$LIBDIR/cmake/cortexfold" "the CMake package names the source or build folder"
+check_not grep -rq "$SRC\|$BUILD" "$P/$LIBDIR/cmake/cortexfold" "the CMake package names the source or build folder"
 
 # 2. find_package(cortexfold)
 D="$T/downstream-build"
@@ -99,7 +103,7 @@ if $PY -c "import h5py, matplotlib" 2>/dev/null; then
   OUT=$("${clean[@]}" "$T/lonely/cortexfold" plot "$T/s.h5" -o "$T/fig3" 2>&1); rc=$?
   check [ $rc -eq 1 ] "a binary without share/ and no CORTEXFOLD_DATA_DIR: exit $rc, expected 1 ($OUT)"
   check grep -qF "$T/share/cortexfold/plot_study.py" <<<"$OUT" "the refusal does not list the installed place: $OUT"
-  check ! grep -qF "$SRC/scripts" <<<"$OUT" "a binary outside its build folder looked in the source tree: $OUT"
+  check_not grep -qF "$SRC/scripts" <<<"$OUT" "a binary outside its build folder looked in the source tree: $OUT"
   run "CORTEXFOLD_DATA_DIR for a binary without share/" -- env -u CORTEXFOLD_PLOT_SCRIPT \
     CORTEXFOLD_DATA_DIR="$T/moved/share/cortexfold" "$T/lonely/cortexfold" plot "$T/s.h5" -o "$T/fig4" --dpi 50 --quiet
   check [ -s "$T/fig4/frob.png" ] "CORTEXFOLD_DATA_DIR: no frob.png"

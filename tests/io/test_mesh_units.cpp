@@ -21,7 +21,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-TetMesh two_tets() {
+TetMesh units_two_tets() {
   TetMesh m;
   m.nodes.resize(5, 3);
   m.nodes << 12.5, -7.25, 40.1, 13.5, -7.25, 40.1, 12.5, -6.25, 40.1, 12.5, -7.25, 41.1 + 1e-9, 12.5, -7.25, 39.1;
@@ -32,7 +32,7 @@ TetMesh two_tets() {
   return m;
 }
 
-std::string slurp(const fs::path& p) {
+std::string units_slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::stringstream ss;
   ss << in.rdbuf();
@@ -45,26 +45,26 @@ TEST(MeshUnits, MeditAndVtuRecordTheUnitAndStillRead) {
   const auto dir = cf::test::scratch_dir("mesh_units_rw");
   for (auto [fmt, name] : {std::pair{MeshFormat::Medit, "m.mesh"}, std::pair{MeshFormat::Vtu, "m.vtu"}}) {
     const std::string path = (dir / name).string();
-    write_tet_mesh(two_tets(), path, fmt);
+    write_tet_mesh(units_two_tets(), path, fmt);
     EXPECT_EQ(mesh_file_units(path), "") << name;
     ASSERT_TRUE(record_mesh_units(path, fmt, "mm")) << name;
     EXPECT_EQ(mesh_file_units(path), "mm") << name;
     const TetMesh back = read_tet_mesh(path);
-    EXPECT_EQ(back.nodes, two_tets().nodes) << name;
-    EXPECT_EQ(back.tets, two_tets().tets) << name;
+    EXPECT_EQ(back.nodes, units_two_tets().nodes) << name;
+    EXPECT_EQ(back.tets, units_two_tets().tets) << name;
   }
-  EXPECT_EQ(slurp(dir / "m.mesh").rfind("# cortexfold-length-unit: mm\n", 0), 0u);
-  EXPECT_NE(slurp(dir / "m.vtu").find("?>\n<!-- cortexfold-length-unit: mm -->\n<VTKFile"), std::string::npos);
+  EXPECT_EQ(units_slurp(dir / "m.mesh").rfind("# cortexfold-length-unit: mm\n", 0), 0u);
+  EXPECT_NE(units_slurp(dir / "m.vtu").find("?>\n<!-- cortexfold-length-unit: mm -->\n<VTKFile"), std::string::npos);
   EXPECT_THROW(record_mesh_units((dir / "m.vtu").string(), MeshFormat::Vtu, "inch"), std::invalid_argument);
 }
 
 TEST(MeshUnits, NetgenCarriesNone) {
   const auto dir = cf::test::scratch_dir("mesh_units_netgen");
   const std::string path = (dir / "n.mesh").string();
-  write_tet_mesh(two_tets(), path, MeshFormat::Netgen);
-  const std::string before = slurp(path);
+  write_tet_mesh(units_two_tets(), path, MeshFormat::Netgen);
+  const std::string before = units_slurp(path);
   EXPECT_FALSE(record_mesh_units(path, MeshFormat::Netgen, "mm"));
-  EXPECT_EQ(slurp(path), before);
+  EXPECT_EQ(units_slurp(path), before);
   EXPECT_EQ(mesh_file_units(path), "");
   EXPECT_FALSE(mesh_format_records_units(MeshFormat::Netgen));
 }
@@ -78,7 +78,7 @@ TEST(MeshUnits, GmshCommentsSectionIsSkippedAndFound) {
          "$Elements\n1\n1 4 2 1 1 1 2 3 4\n$EndElements\n";
   }
   ASSERT_TRUE(record_mesh_units(path, MeshFormat::Gmsh, "um"));
-  EXPECT_NE(slurp(path).find("$EndMeshFormat\n$Comments\ncortexfold-length-unit: um\n$EndComments\n$Nodes"),
+  EXPECT_NE(units_slurp(path).find("$EndMeshFormat\n$Comments\ncortexfold-length-unit: um\n$EndComments\n$Nodes"),
             std::string::npos);
   EXPECT_EQ(mesh_file_units(path), "um");
   EXPECT_EQ(read_tet_mesh(path).num_tets(), 1);
@@ -115,7 +115,7 @@ TEST(XdmfInputFrame, FunctionConstantsAreCentreAndScaledRotation) {
   n.scale = 55.000000000000007;
   n.rotation << 0, -1, 0, 1, 0, 0, 0, 0, 1;  // a quarter turn about z
   write_xdmf_input_frame(dir / "run.physical.xdmf", dir / "run.h5", {e}, "test", xdmf_input_frame(n));
-  const std::string x = slurp(dir / "run.physical.xdmf");
+  const std::string x = units_slurp(dir / "run.physical.xdmf");
   EXPECT_NE(x.find("<Xdmf Version=\"2.0\""), std::string::npos);
   EXPECT_EQ(x.find("GeometryType=\"XYZ\""), std::string::npos);
   // x = 12.25 - s y', y = -30.5 + s x', z = 0.1 + s z': one column each.
