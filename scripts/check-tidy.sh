@@ -40,8 +40,9 @@ else
     mapfile -t files < <(git ls-files | grep -E "$pattern")
   fi
 fi
-# tests/fuzz is built only by the clang fuzz preset: not in the release compile database
-mapfile -t files < <(printf '%s\n' "${files[@]}" | grep -v '^tests/fuzz/' | grep -v '^$' || true)
+# tests/fuzz is built only by the clang fuzz preset and tests/install/downstream by its own project
+# against an installed tree: neither is in the release compile database
+mapfile -t files < <(printf '%s\n' "${files[@]}" | grep -v '^tests/fuzz/' | grep -v '^tests/install/' | grep -v '^$' || true)
 if [ ${#files[@]} -eq 0 ]; then
   echo "check-tidy: no changed C++ sources to check"
   exit 0
