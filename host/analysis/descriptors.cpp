@@ -5,11 +5,11 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <nanoflann.hpp>
 #include <numbers>
 #include <vector>
 
 #include "host/core/error.hpp"
+#include "host/mesh/row_kdtree.hpp"
 
 namespace cf::analysis {
 
@@ -57,21 +57,6 @@ struct FaceTensor {
   double e = 0, f = 0, g = 0;  // II = [[e, f], [f, g]]
   bool ok = false;
 };
-
-// nanoflann adaptor over a row-major #P x 3 point matrix.
-struct PointCloud {
-  const MatX3r* P = nullptr;
-  size_t kdtree_get_point_count() const { return static_cast<size_t>(P->rows()); }
-  double kdtree_get_pt(size_t i, size_t d) const {
-    return (*P)(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(d));
-  }
-  template <class BBox>
-  bool kdtree_get_bbox(BBox&) const {
-    return false;
-  }
-};
-using KdTree =
-    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointCloud>, PointCloud, 3, std::uint32_t>;
 
 }  // namespace
 
@@ -230,8 +215,8 @@ Eigen::VectorXd sulcal_depth(const SurfaceMesh& s, const ConvexHull& hull) {
       }
   }
   const MatX3r P = Eigen::Map<const MatX3r>(pts.data(), static_cast<Eigen::Index>(owner.size()), 3);
-  PointCloud cloud{&P};
-  KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+  RowCloud cloud{&P};
+  RowKdTree<std::uint32_t> tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10));
   Eigen::VectorXd depth(nv);
   auto plane = [&](std::uint32_t f, const Eigen::Vector3d& x) { return d[f] - n.row(f).dot(x); };
   // For x inside the hull, every facet's plane distance is >= the distance to the hull

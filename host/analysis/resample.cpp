@@ -4,44 +4,25 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <nanoflann.hpp>
 #include <vector>
 
 #include "host/analysis/topology.hpp"
 #include "host/core/error.hpp"
+#include "host/mesh/row_kdtree.hpp"
 
 namespace cf::analysis {
 
-// A named namespace, not an anonymous one: SphereResampler::Impl (declared in the header) holds
-// these types, and GCC's -Wsubobject-linkage rejects that in a unity build (ASan preset).
-namespace resample_detail {
-
-// nanoflann dataset adaptor over a row-major #Fs x 3 centroid matrix.
-struct CentroidCloud {
-  const MatX3r* P = nullptr;
-  size_t kdtree_get_point_count() const { return static_cast<size_t>(P->rows()); }
-  double kdtree_get_pt(size_t i, size_t d) const {
-    return (*P)(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(d));
-  }
-  template <class BBox>
-  bool kdtree_get_bbox(BBox&) const {
-    return false;
-  }
-};
-
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, CentroidCloud>, CentroidCloud,
-                                                   3, std::uint32_t>;
-
-}  // namespace resample_detail
-using resample_detail::CentroidCloud;
-using resample_detail::KdTree;
+// SphereResampler::Impl (declared in the header) holds the tree, so its type has to have
+// linkage: cf::RowKdTree, not a type of an anonymous namespace (GCC's -Wsubobject-linkage in
+// the unity build of the ASan preset).
+using KdTree = RowKdTree<std::uint32_t>;
 
 struct SphereResampler::Impl {
   const MatX3r& S;
   const MatX3i& F;
   ResampleOptions opt;
   MatX3r centroid;
-  CentroidCloud cloud;
+  RowCloud cloud;
   std::unique_ptr<KdTree> tree;
   MatX3i adj;
 
@@ -93,7 +74,7 @@ SphereResampler::SphereResampler(const MatX3r& S, const MatX3i& F, const Resampl
     const double len = c.norm();
     impl_->centroid.row(t) = len > 0 ? Eigen::RowVector3d(c / len) : c;
   }
-  impl_->cloud.P = &impl_->centroid;
+  impl_->cloud.rows = &impl_->centroid;
   impl_->tree = std::make_unique<KdTree>(3, impl_->cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10));
   impl_->adj = face_adjacency(F);
 }

@@ -6,7 +6,6 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
-#include <nanoflann.hpp>
 #include <numeric>
 #include <sstream>
 
@@ -14,6 +13,7 @@
 #include "host/core/input_file.hpp"
 #include "host/io/freesurfer.hpp"
 #include "host/io/surface_formats.hpp"
+#include "host/mesh/row_kdtree.hpp"
 
 namespace cf {
 
@@ -27,21 +27,6 @@ std::string lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
 }
-
-// nanoflann adaptor over the rows of a #n x 3 row-major matrix.
-struct MapRowCloud {
-  const MatX3r* m;
-  size_t kdtree_get_point_count() const { return static_cast<size_t>(m->rows()); }
-  real_t kdtree_get_pt(size_t i, size_t d) const {
-    return (*m)(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(d));
-  }
-  template <class BBox>
-  bool kdtree_get_bbox(BBox&) const {
-    return false;
-  }
-};
-using MapRowTree =
-    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<real_t, MapRowCloud>, MapRowCloud, 3, index_t>;
 
 const char* kOrderHint =
     "a growth map has one value per boundary vertex of the mesh, in the order growth.map_vertex_order names "
@@ -194,8 +179,8 @@ std::vector<double> load_surface_map(const GrowthMapSource& src, const std::stri
 std::vector<double> smooth_surface_values(const MatX3r& V, const std::vector<double>& values, double radius) {
   if (!(radius > 0)) return values;
   const index_t S = static_cast<index_t>(V.rows());
-  MapRowCloud cloud{&V};
-  MapRowTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  RowCloud cloud{&V};
+  RowKdTree<index_t> tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   tree.buildIndex();
   const double sigma = 0.5 * radius, c = 1.0 / (2.0 * sigma * sigma);
   std::vector<double> out(static_cast<size_t>(S));

@@ -7,32 +7,13 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
-#include <nanoflann.hpp>
 #include <set>
 
 #include "host/core/error.hpp"
+#include "host/mesh/row_kdtree.hpp"
 #include "kernels/contact.hpp"
 
 namespace cf {
-
-namespace {
-
-// nanoflann adaptor over the rows of a #n x 3 row-major matrix.
-struct RowCloud {
-  const MatX3r* m;
-  size_t kdtree_get_point_count() const { return static_cast<size_t>(m->rows()); }
-  real_t kdtree_get_pt(size_t i, size_t d) const {
-    return (*m)(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(d));
-  }
-  template <class BBox>
-  bool kdtree_get_bbox(BBox&) const {
-    return false;
-  }
-};
-using RowTree =
-    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<real_t, RowCloud>, RowCloud, 3, index_t>;
-
-}  // namespace
 
 std::vector<real_t> depth_to_surface_for_nodes(const MatX3r& nodes, const TetSurface& surf, bool exact,
                                                std::vector<SurfVertId>* nearest_vertex) {
@@ -41,7 +22,7 @@ std::vector<real_t> depth_to_surface_for_nodes(const MatX3r& nodes, const TetSur
   const index_t nn = static_cast<index_t>(nodes.rows());
   if (SV.rows() == 0) throw DataError("empty-surface", "the mesh has no boundary surface");
   RowCloud vc{&SV};
-  RowTree vtree(3, vc, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  RowKdTree<index_t> vtree(3, vc, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   vtree.buildIndex();
   MatX3r cent(SF.rows(), 3);
   real_t rmax = 0;
@@ -51,7 +32,7 @@ std::vector<real_t> depth_to_surface_for_nodes(const MatX3r& nodes, const TetSur
     for (int k = 0; k < 3; ++k) rmax = std::max(rmax, (SV.row(SF(f, k)) - c).norm());
   }
   RowCloud fc{&cent};
-  RowTree ftree(3, fc, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  RowKdTree<index_t> ftree(3, fc, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   if (exact) ftree.buildIndex();
   std::vector<real_t> depth(static_cast<size_t>(nn));
   std::vector<SurfVertId> near(static_cast<size_t>(nn));
