@@ -44,6 +44,32 @@ bool member_matches(const fs::path& file, const std::string& expected_hash, std:
   }
 }
 
+namespace {
+// "file:line: snapshots.t" (or .steps) for messages; the file's [snapshots] when the key came from
+// the defaults.
+std::string snapshots_where(const StudyConfig& cfg) {
+  return cfg.snapshots_where.empty() ? cfg.source + ": [snapshots]" : cfg.snapshots_where;
+}
+}  // namespace
+
+std::vector<long long> requested_snapshot_steps(const StudyConfig& cfg, double dt, const std::string& who) {
+  const std::string where = snapshots_where(cfg);
+  for (long long s : cfg.snapshot_steps)
+    if (static_cast<double>(s) > kMaxSteps)
+      throw UsageError(
+          fmt::format("{}: {}step {} is more than {:g} steps; a member would never finish", where, who, s, kMaxSteps));
+  std::vector<long long> req = cfg.snapshot_steps;
+  for (double t : cfg.snapshot_t) {
+    const double steps = t / dt;
+    if (!(steps <= kMaxSteps))
+      throw UsageError(
+          fmt::format("{}: {}t = {:g} is {:.3g} steps of dt = {:.6g}, more than {:g}; a member would never finish",
+                      where, who, t, steps, dt, kMaxSteps));
+    req.push_back(std::llround(steps));
+  }
+  return req;
+}
+
 std::vector<MemberRun> plan_member_runs(const StudyConfig& cfg, const std::vector<Member>& members,
                                         const SimConfig& sim, double dt, long long steps,
                                         const std::vector<long long>& snapshot_steps) {
@@ -57,25 +83,15 @@ std::vector<MemberRun> plan_member_runs(const StudyConfig& cfg, const std::vecto
       r.dt = r.sim.solver.time_step();
     }
     if (r.dt != dt && !cfg.snapshot_t.empty()) {
-      std::vector<long long> req = cfg.snapshot_steps;
-      for (double t : cfg.snapshot_t) {
-        const double s = t / r.dt;
-        if (!(s <= kMaxSteps))
-          throw UsageError(
-              fmt::format("{}: member {} ({}): t = {:g} is {:.3g} steps of its dt = {:.6g}, more than "
-                          "{:g}; it would never finish",
-                          cfg.snapshots_where.empty() ? cfg.source + ": [snapshots]" : cfg.snapshots_where, m.index,
-                          m.name(), t, s, r.dt, kMaxSteps));
-        req.push_back(std::llround(s));
-      }
+      const std::vector<long long> req =
+          requested_snapshot_steps(cfg, r.dt, fmt::format("member {} ({}): ", m.index, m.name()));
       r.steps = *std::max_element(req.begin(), req.end());
       r.snapshot_steps = resolve_snapshot_steps(req, r.steps);
       if (r.snapshot_steps.size() != snapshot_steps.size())
         throw UsageError(
             fmt::format("{}: member {} ({}) with dt = {:.6g} has {} distinct snapshot steps, the study "
                         "{}: two snapshot times fall on one of its steps; space the times further",
-                        cfg.snapshots_where.empty() ? cfg.source + ": [snapshots]" : cfg.snapshots_where, m.index,
-                        m.name(), r.dt, r.snapshot_steps.size(), snapshot_steps.size()));
+                        snapshots_where(cfg), m.index, m.name(), r.dt, r.snapshot_steps.size(), snapshot_steps.size()));
     }
     runs.push_back(std::move(r));
   }

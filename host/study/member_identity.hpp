@@ -40,6 +40,11 @@ struct MemberRun {
   std::vector<long long> snapshot_steps;  ///< resolved, includes 0 and steps
 };
 
+/// The snapshot steps [snapshots] asks for at time step dt: its `steps`, then each `t` rounded
+/// to the nearest step (unsorted, not yet resolved). UsageError, naming `who` ("" for the whole
+/// study, else e.g. "member 3 (H0=0.03): "), when a snapshot lies more than kMaxSteps away.
+std::vector<long long> requested_snapshot_steps(const StudyConfig& cfg, double dt, const std::string& who);
+
 /// Every member's run (index = member index) from the study's resolved model (sim, dt, steps,
 /// snapshot_steps). UsageError naming the member when its snapshots would never finish or two
 /// snapshot times fall on one of its steps.

@@ -62,21 +62,7 @@ StudyPrepared prepare_study(const StudyConfig& cfg, bool quiet) {
   Simulation probe(p.mesh, std::move(surf), cfg.sim);
   p.sim = probe.config();
   p.dt = probe.dt();
-  std::vector<long long> req = cfg.snapshot_steps;
-  const std::string where = cfg.snapshots_where.empty() ? cfg.source + ": [snapshots]" : cfg.snapshots_where;
-  for (long long s : cfg.snapshot_steps)
-    if (static_cast<double>(s) > kMaxSteps)
-      throw UsageError(
-          fmt::format("{}: step {} is more than {:g} steps; a member would never finish", where, s, kMaxSteps));
-  for (double t : cfg.snapshot_t) {
-    const double steps = t / p.dt;
-    if (!(steps <= kMaxSteps))
-      throw UsageError(
-          fmt::format("{}: t = {:g} is {:.3g} steps of dt = {:.6g}, more than {:g}; a member would never "
-                      "finish",
-                      where, t, steps, p.dt, kMaxSteps));
-    req.push_back(std::llround(steps));
-  }
+  const std::vector<long long> req = requested_snapshot_steps(cfg, p.dt, "");
   if (req.empty()) throw UsageError(cfg.source + ": [snapshots] needs steps or t");
   p.steps = *std::max_element(req.begin(), req.end());
   if (p.steps <= 0) throw UsageError(cfg.source + ": [snapshots]: the last snapshot must be after step 0");
