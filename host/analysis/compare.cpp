@@ -57,10 +57,13 @@ SurfaceAnalysis analyze_surface(const SurfaceMesh& s, const CompareOptions& opt,
   r.times.textures = sw.lap();
 
   // Fold descriptors (host/analysis/descriptors.hpp); SD needs the convex hull.
-  r.curvatures = principal_curvatures(s, N);
-  r.shape_index = shape_index(r.curvatures);
-  r.curvedness = curvedness(r.curvatures);
-  if (opt.global_shape || opt.texture == TextureKind::SulcalDepth) r.sulcal_depth = sulcal_depth(s);
+  if (opt.descriptors || opt.texture == TextureKind::ShapeIndex || opt.texture == TextureKind::Curvedness) {
+    r.curvatures = principal_curvatures(s, N);
+    r.shape_index = shape_index(r.curvatures);
+    r.curvedness = curvedness(r.curvatures);
+  }
+  if ((opt.descriptors && opt.global_shape) || opt.texture == TextureKind::SulcalDepth)
+    r.sulcal_depth = sulcal_depth(s);
   r.times.descriptors = sw.lap();
 
   const Eigen::VectorXd& raw = [&]() -> const Eigen::VectorXd& {
@@ -158,8 +161,10 @@ SurfaceAnalysis analyze_surface(const SurfaceMesh& s, const CompareOptions& opt,
   r.times.map = sw.lap();
   // The wavelength needs a spherical map (status NO-MAP without one); on a map that failed the
   // gate (some flipped triangles) it is computed and flagged GATE instead of OK.
-  r.wavelength = fold_wavelength(r.sphere, s.F, r.a2, r.check.area, opt.wavelength);
-  if (!r.gate_passed && r.wavelength.status == "OK") r.wavelength.status = "GATE";
+  if (opt.descriptors) {
+    r.wavelength = fold_wavelength(r.sphere, s.F, r.a2, r.check.area, opt.wavelength);
+    if (!r.gate_passed && r.wavelength.status == "OK") r.wavelength.status = "GATE";
+  }
   r.times.descriptors += sw.lap();
 
   if (!r.eig.checks_passed)

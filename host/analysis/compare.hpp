@@ -42,7 +42,11 @@ struct CompareOptions {
   ResampleOptions resample;
   OperatorOptions operators;
   SurfaceCheckOptions check;
-  bool global_shape = true;      ///< compute the convex hull and gyrification index (and SD)
+  bool global_shape = true;  ///< compute the convex hull and gyrification index (and SD)
+  /// Compute every fold descriptor (k1/k2, SI, CV, SD, the fold wavelength) for the analysis
+  /// record; false computes only the compared texture (a study stores no descriptor, so its
+  /// comparisons skip them; the wavelength's status stays "").
+  bool descriptors = true;
   WavelengthOptions wavelength;  ///< degree range of the fold wavelength (host/analysis/descriptors.hpp)
   /// Run the smoothing chain (+ convex hull) and the eigen chain side by side when >= 2 OpenMP
   /// threads are available and the surface has at most `overlap_max_vertices` vertices (same

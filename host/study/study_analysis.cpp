@@ -142,6 +142,7 @@ h5::StudyMemberRecord analyse_member(const StudyConfig& cfg, const StudyPrepared
       h5::StudyMemberTexture& t = a.textures[k];
       analysis::CompareOptions o = cfg.compare;
       o.texture = cfg.textures[k];
+      o.descriptors = false;  // the member record keeps the correlations, not the descriptors
       analysis::CompareResult r;
       std::string status_text;
       ComparisonStatus status = ComparisonStatus::Other;
