@@ -4,9 +4,8 @@
 // depth and csn), map vertices (growth_maps.cpp), mesh points (descriptors.cpp) and sphere-map
 // centroids (resample.cpp). The tree indexes rows; it does not copy them, so the matrix must
 // outlive it and stay unchanged.
-#include <nanoflann.hpp>
-
 #include <cstddef>
+#include <nanoflann.hpp>
 
 #include "host/mesh/tet_mesh.hpp"
 
@@ -27,6 +26,7 @@ struct RowCloud {
 
 /// The L2 tree over a RowCloud; `Index` is the type of the row indices the searches return.
 template <class Index>
-using RowKdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<real_t, RowCloud>, RowCloud, 3, Index>;
+using RowKdTree =
+    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<real_t, RowCloud>, RowCloud, 3, Index>;
 
 }  // namespace cf
