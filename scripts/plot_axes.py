@@ -7,7 +7,8 @@ seed paper's (a, b) study); run alone:
     /usr/bin/python3 scripts/plot_axes.py out/summary.h5 [--outdir out/figures]
 
 Writes, per quantity Q (gi = the gyrification index; corr_<texture> = Pearson r of the member's
-texture against the reference member's, plain weighting), sweep_<Q>.png:
+texture against the reference member's, plain weighting; wavelength = the fold wavelength, when
+the study stored it: [analysis] wavelength = true), sweep_<Q>.png:
   one axis (or a zip of axes)   Q against the axis, one curve per snapshot step
   two axes (product)            heatmaps over the two axes, one panel per snapshot step
   three axes (product)          small multiples: rows = snapshot steps, columns = values of the
@@ -56,6 +57,8 @@ def quantities(f):
     out = []
     if "gi" in f:
         out.append(("gi", "GI", f["gi"][()]))
+    if "wavelength" in f:  # [analysis] wavelength = true
+        out.append(("wavelength", "fold wavelength (normalised length)", f["wavelength"][()]))
     if "corr" in f:
         for tex in sorted(f["corr"].keys()):
             if "plain" in f["corr"][tex]:

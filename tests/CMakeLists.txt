@@ -32,8 +32,10 @@ endforeach()
 # The Slurm path on a one-machine cluster (label slow; skips unless root with slurm-wlm).
 # Install into a temporary prefix, build tests/install/downstream against it (CMake package and
 # pkg-config), run the installed `cortexfold plot` (docs/install.md).
+# The build's own compile and link flags go to the downstream builds: the libraries of a
+# sanitizer build (preset asan) need the sanitizer runtime at link time, as a user's would.
 add_test(NAME install.downstream COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh ${CMAKE_BINARY_DIR}
-         ${CMAKE_COMMAND} ${CMAKE_CXX_COMPILER} ${CMAKE_GENERATOR})
+         ${CMAKE_COMMAND} ${CMAKE_CXX_COMPILER} ${CMAKE_GENERATOR} "${CMAKE_CXX_FLAGS}" "${CMAKE_EXE_LINKER_FLAGS}")
 set_tests_properties(install.downstream PROPERTIES LABELS "fast;cli" ENVIRONMENT "OMP_NUM_THREADS=2")
 
 add_test(NAME slurm.study COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_study.sh $<TARGET_FILE:cortexfold>)

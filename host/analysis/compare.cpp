@@ -31,6 +31,12 @@ class Stopwatch {
 };
 }  // namespace
 
+FoldWavelength surface_wavelength(const SurfaceAnalysis& r, const MatX3i& F, const WavelengthOptions& opt) {
+  FoldWavelength w = fold_wavelength(r.sphere, F, r.a2, r.check.area, opt);
+  if (!r.gate_passed && w.status == "OK") w.status = "GATE";
+  return w;
+}
+
 SurfaceAnalysis analyze_surface(const SurfaceMesh& s, const CompareOptions& opt, real_t smooth_time) {
   SurfaceAnalysis r;
   Stopwatch sw;
@@ -161,10 +167,7 @@ SurfaceAnalysis analyze_surface(const SurfaceMesh& s, const CompareOptions& opt,
   r.times.map = sw.lap();
   // The wavelength needs a spherical map (status NO-MAP without one); on a map that failed the
   // gate (some flipped triangles) it is computed and flagged GATE instead of OK.
-  if (opt.descriptors) {
-    r.wavelength = fold_wavelength(r.sphere, s.F, r.a2, r.check.area, opt.wavelength);
-    if (!r.gate_passed && r.wavelength.status == "OK") r.wavelength.status = "GATE";
-  }
+  if (opt.descriptors) r.wavelength = surface_wavelength(r, s.F, opt.wavelength);
   r.times.descriptors += sw.lap();
 
   if (!r.eig.checks_passed)

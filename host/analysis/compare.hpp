@@ -88,6 +88,12 @@ struct SurfaceAnalysis {
   PhaseTimes times;
 };
 
+/// The fold wavelength of an analysed surface `s` (r = analyze_surface(s, ...)): of its raw A2
+/// on its sphere map; status NO-MAP without a map, GATE (still computed) when the map failed
+/// the gate. The one definition analyze_surface (descriptors on) and a study's
+/// `[analysis] wavelength` use.
+FoldWavelength surface_wavelength(const SurfaceAnalysis& r, const MatX3i& F, const WavelengthOptions& opt);
+
 /// Analyses one surface; `smooth_time` is T in length^2 (already resolved, >= 0). Throws
 /// DataError when the input checks fail (or "too-small": fewer vertices than eigenpairs + 2).
 SurfaceAnalysis analyze_surface(const SurfaceMesh& s, const CompareOptions& opt, real_t smooth_time);

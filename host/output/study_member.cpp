@@ -130,6 +130,8 @@ void write_study_member(File& f, const StudyMemberRecord& r) {
   const size_t ns = r.steps.size();
   for (const auto* v : {&r.frob, &r.frob_A, &r.norm_b, &r.gi})
     require(v->size() == ns, "a drift array is not one per step");
+  require(r.wavelength.size() == r.wavelength_degree.size() && (r.wavelength.empty() || r.wavelength.size() == ns),
+          "the wavelength arrays are not one per step (or both empty)");
   for (const StudyMemberTexture& t : r.textures) {
     for (const auto* v : {&t.corr, &t.corr_area, &t.corr_rev, &t.corr_rev_area, &t.flipped_area_fraction, &t.degree})
       require(v->size() == ns, t.name + ": an array is not one per step");
@@ -171,6 +173,10 @@ void write_study_member(File& f, const StudyMemberRecord& r) {
   write_vec(f, "/frob_A", r.frob_A);
   write_vec(f, "/norm_b", r.norm_b);
   write_vec(f, "/gi", r.gi);
+  if (!r.wavelength.empty()) {
+    write_vec(f, "/wavelength", r.wavelength);
+    write_vec(f, "/wavelength_degree", r.wavelength_degree);
+  }
   for (const StudyMemberTexture& t : r.textures) {
     const std::string g = "/" + t.name;
     write_vec(f, g + "/corr", t.corr);
@@ -203,10 +209,14 @@ StudyMemberRecord read_study_member(const File& f) {
   r.frob_A = read_double_n(f, "/frob_A", ns, kOnePerStep);
   r.norm_b = read_double_n(f, "/norm_b", ns, kOnePerStep);
   r.gi = read_double_n(f, "/gi", ns, kOnePerStep);
+  if (f.exists("/wavelength")) {
+    r.wavelength = read_double_n(f, "/wavelength", ns, kOnePerStep);
+    r.wavelength_degree = read_double_n(f, "/wavelength_degree", ns, kOnePerStep);
+  }
   // Texture groups are the root's children other than the fixed names.
   for (const std::string& n : f.list("/")) {
     if (n == "render" || n == "steps" || n == "frob" || n == "frob_A" || n == "norm_b" || n == "gi" ||
-        n == "detail_json")
+        n == "wavelength" || n == "wavelength_degree" || n == "detail_json")
       continue;
     StudyMemberTexture t;
     t.name = n;

@@ -15,6 +15,7 @@
 //     /render/eigen/{smooth,folded}/positions    float64 [nv, 3]
 //     /render/eigen/{smooth,folded}/selected     int32 [3]; attribute step (int64)
 //   /steps int64 [ns]; /frob, /frob_A, /norm_b, /gi float64 [ns]
+//   /wavelength, /wavelength_degree float64 [ns]   only with [analysis] wavelength
 //   /<texture>/corr, corr_area, corr_rev, corr_rev_area, flipped_area_fraction, degree float64 [ns]
 //   /<texture>/status int32 [ns] (ComparisonStatus codes), /<texture>/selection int32 [ns, 3]
 //   /detail_json           string: a JSON array, one object per (step, texture)
@@ -129,6 +130,9 @@ struct StudyMemberRecord {
   double a = 1, b = 1;
   std::vector<std::int64_t> steps;
   std::vector<double> frob, frob_A, norm_b, gi;  ///< ||M(t)-M(0)||_F, ||A(t)-A(0)||_F, |b(t)-b(0)|, GI
+  /// Fold wavelength (normalised length units; NaN without an estimate) and its dominant
+  /// spherical-harmonic degree (0 without) per step: empty unless [analysis] wavelength.
+  std::vector<double> wavelength, wavelength_degree;
   std::vector<StudyMemberTexture> textures;
   std::vector<StudyMemberDetail> detail;     ///< step-major, then texture
   std::optional<StudyMemberSurface> render;  ///< at the last snapshot step

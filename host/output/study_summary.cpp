@@ -61,6 +61,8 @@ void write_study_summary(File& f, const StudySummaryRecord& r) {
   };
   require(r.t.size() == ns, "t is not one per step");
   for (const auto* g : {&r.frob, &r.frob_A, &r.norm_b, &r.gi}) require(g->size() == cells, "a grid is not ns*na*nb");
+  require(r.wavelength.size() == r.wavelength_degree.size() && (r.wavelength.empty() || r.wavelength.size() == cells),
+          "the wavelength grids are not ns*na*nb (or both empty)");
   for (const StudySummaryTexture& t : r.textures) {
     for (const auto* g : {&t.corr_plain, &t.corr_area, &t.corr_reverse_plain, &t.corr_reverse_area,
                           &t.flipped_area_fraction, &t.degree})
@@ -92,6 +94,10 @@ void write_study_summary(File& f, const StudySummaryRecord& r) {
   f.write("/frob_A", r.frob_A, dims);
   f.write("/norm_b", r.norm_b, dims);
   f.write("/gi", r.gi, dims);
+  if (!r.wavelength.empty()) {
+    f.write("/wavelength", r.wavelength, dims);
+    f.write("/wavelength_degree", r.wavelength_degree, dims);
+  }
   for (const StudySummaryTexture& t : r.textures) {
     f.write("/corr/" + t.name + "/plain", t.corr_plain, dims);
     f.write("/corr/" + t.name + "/area", t.corr_area, dims);
@@ -209,6 +215,10 @@ StudySummaryRecord read_study_summary(const File& f) {
   r.frob_A = read_double_n(f, "/frob_A", cells);
   r.norm_b = read_double_n(f, "/norm_b", cells);
   r.gi = read_double_n(f, "/gi", cells);
+  if (f.exists("/wavelength")) {
+    r.wavelength = read_double_n(f, "/wavelength", cells);
+    r.wavelength_degree = read_double_n(f, "/wavelength_degree", cells);
+  }
   // Textures in the order of the detail objects (the configuration's), as in the member files.
   const nlohmann::json members = [&] {
     try {

@@ -17,6 +17,7 @@
 //                          time step and snapshot steps (they differ from the reference's when an
 //                          axis changes dt and the snapshots are given as t)
 //   /frob, /frob_A, /norm_b, /gi
+//   /wavelength, /wavelength_degree   only with [analysis] wavelength (host/output/study_member.hpp)
 //   per texture T: /corr/T/{plain,area}, /corr_reverse/T/{plain,area},
 //                  /map/T/{flipped_area_fraction,degree}, /status/T int32 [ns, na, nb]
 //                  (@codes "0=OK 1=NODAL ..."), /selection/T int32 [ns, na, nb, 3]
@@ -79,8 +80,9 @@ struct StudySummaryRecord {
   std::vector<std::int64_t> member_steps;  ///< [members, ns]
   std::vector<std::int64_t> steps;
   std::vector<double> t;
-  std::vector<double> frob, frob_A, norm_b, gi;  ///< [ns, grid shape...] (grid_shape)
-  std::vector<StudySummaryTexture> textures;     ///< in the configuration's order
+  std::vector<double> frob, frob_A, norm_b, gi;       ///< [ns, grid shape...] (grid_shape)
+  std::vector<double> wavelength, wavelength_degree;  ///< [ns, grid shape...], or both empty
+  std::vector<StudySummaryTexture> textures;          ///< in the configuration's order
   /// Each member's details (written as one JSON object keyed by name; read back in name order).
   std::vector<std::pair<std::string, std::vector<StudyMemberDetail>>> members;
   // figure data

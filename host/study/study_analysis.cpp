@@ -168,6 +168,15 @@ h5::StudyMemberRecord analyse_member(const StudyConfig& cfg, const StudyPrepared
       a.detail.push_back({static_cast<std::int64_t>(steps[s]), t.name, status_text, r.b.selection.index,
                           r.a.selection.index, static_cast<std::int64_t>(r.b.quality.flipped), r.b.quality.degree,
                           r.smooth_time});
+      // The member's fold wavelength at this snapshot, from the last texture's comparison (the
+      // member's A2 and sphere map do not depend on the compared texture).
+      if (cfg.wavelength && k + 1 == nt) {
+        // (No map, e.g. a NODAL status or a surface the analysis refused: status NO-MAP, NaN.)
+        const analysis::FoldWavelength w = analysis::surface_wavelength(r.b, SB.F, o.wavelength);
+        const bool ok = w.status == "OK" || w.status == "GATE";
+        a.wavelength.push_back(ok ? w.wavelength : NAN);
+        a.wavelength_degree.push_back(ok ? w.degree : 0);
+      }
       const bool last = s + 1 == steps.size();
       if (last && render && k + 1 == nt) a.render = h5::StudyMemberSurface{flat(SB.V), flat(r.b.texture), t.name};
       // Eigenfunctions of the reference at the first snapshot after 0 ("smooth") and the last
@@ -261,6 +270,17 @@ h5::StudySummaryRecord gather_summary(const StudyConfig& cfg, const StudyPrepare
   S.frob_A = grid_of([](const h5::StudyMemberRecord& r) -> const std::vector<double>& { return r.frob_A; });
   S.norm_b = grid_of([](const h5::StudyMemberRecord& r) -> const std::vector<double>& { return r.norm_b; });
   S.gi = grid_of([](const h5::StudyMemberRecord& r) -> const std::vector<double>& { return r.gi; });
+  if (cfg.wavelength) {
+    for (size_t i = 0; i < members.size(); ++i)
+      if (recs[i].wavelength.size() != ns)
+        throw DataError("stale-member", fmt::format("{}: member {} ({}) has no fold wavelength ([analysis] "
+                                                    "wavelength); delete the file to recompute it",
+                                                    member_analysis_path(cfg.out_dir, members[i]).string(),
+                                                    members[i].index, members[i].name()));
+    S.wavelength = grid_of([](const h5::StudyMemberRecord& r) -> const std::vector<double>& { return r.wavelength; });
+    S.wavelength_degree =
+        grid_of([](const h5::StudyMemberRecord& r) -> const std::vector<double>& { return r.wavelength_degree; });
+  }
   for (TextureKind tk : cfg.textures)
     S.textures.push_back(summary_texture(cfg, analysis::to_string(tk), members, recs, ns));
   for (size_t i = 0; i < members.size(); ++i) S.members.emplace_back(members[i].name(), recs[i].detail);

@@ -486,6 +486,7 @@ void read_analysis_section(StrictTable& top, StudyConfig& c) {
   an.get("mass", mass, masses);
   c.compare.mass = analysis::parse_mass(mass, an.where("mass"));
   an.get("render", c.render);
+  an.get("wavelength", c.wavelength);
   an.finish();
 }
 

@@ -61,6 +61,9 @@ struct StudyConfig {
   std::vector<analysis::TextureKind> textures{analysis::kStudyDefaultTextures.begin(),
                                               analysis::kStudyDefaultTextures.end()};
   std::string eigenpairs_where;  ///< "file:line: analysis.eigenpairs" (checked against the mesh)
+  /// [analysis] wavelength: also store every member's fold wavelength per snapshot (of its A2 on
+  /// its own sphere map, analysis::surface_wavelength) in the member records and the summary.
+  bool wavelength = false;
   // [parallel]
   long long checkpoint_every = 0;
   double checkpoint_seconds = 120;

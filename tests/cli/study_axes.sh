@@ -107,6 +107,39 @@ for png in sweep_gi sweep_corr_A1 sweep_corr_A2; do
 done
 [ -e h0/figures/corr_A1_plain.png ] && { echo "FAIL: (a, b) heatmaps drawn for an H0 sweep"; fail=1; }
 
+# 2b. [analysis] wavelength = true on the same sweep: the simulations are reused (same run
+# hashes), the analyses redone; the summary holds every member's fold wavelength, and the
+# reference's equals what `cortexfold analyze` computes on its result file.
+printf '%s\n[analysis]\nwavelength = true\n' "$(cat h0.toml)" > h0w.toml
+cp -r h0 h0w
+expect_exit 0 "growth.H0 sweep with wavelength" -- "$CF" study h0w.toml --out h0w
+expect_out "member 0 (H0=0.03) is complete, skipped" "member runs reused"
+cp "h0w/members/H0=0.042.h5" ref_copy.h5
+expect_exit 0 "analyze the reference member" -- "$CF" analyze ref_copy.h5 --quiet
+$PY - h0w ref_copy.h5 <<'PYEOF' || fail=1
+import sys, h5py, numpy as np
+f = h5py.File(sys.argv[1] + "/summary.h5", "r")
+W, D = f["wavelength"][()], f["wavelength_degree"][()]
+assert W.shape == (3, 3) and D.shape == (3, 3), (W.shape, D.shape)
+assert np.all(np.isfinite(W[1:])) and np.all(W[1:] > 0), W
+assert np.all(D[1:] >= 3), D  # l_min = 3
+a = h5py.File(sys.argv[2], "r")["analysis"]
+steps = list(f["steps"][()])
+for k, s in enumerate(steps):
+    w = a[f"{s:06d}"]["wavelength"]
+    assert w.attrs["status"] in ("OK", "GATE"), (s, w.attrs["status"])
+    assert abs(float(w.attrs["wavelength"]) - W[k, 1]) <= 1e-12 * W[k, 1], (s, float(w.attrs["wavelength"]), W[k, 1])
+    assert int(w.attrs["degree"]) == D[k, 1], (s, int(w.attrs["degree"]), D[k, 1])
+m = h5py.File(sys.argv[1] + "/members/H0=0.06.analysis.h5", "r")
+assert np.array_equal(m["wavelength"][()], W[:, 2], equal_nan=True)
+o = h5py.File("h0/summary.h5", "r")
+assert "wavelength" not in o, "a study without [analysis] wavelength stores none"
+assert np.array_equal(o["gi"][()], f["gi"][()]) and np.array_equal(o["corr/A1/plain"][()], f["corr/A1/plain"][()])
+print("wavelength sweep ok:", W[-1])
+PYEOF
+p="h0w/figures/sweep_wavelength.png"
+if [ -s "$p" ]; then pass_count=$((pass_count + 1)); else echo "FAIL: $p missing"; ls h0w/figures; fail=1; fi
+
 # 3. Bad axes: exit 2, the key named.
 printf '%s\n[[grid.axis]]\nkey = "growth.h0"\nvalues = [0.03, 0.042]\n' "$COMMON" > bad1.toml
 expect_exit 2 "unknown axis key" -- "$CF" study bad1.toml --out b1 --quiet

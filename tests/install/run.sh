@@ -13,9 +13,12 @@
 #      $CORTEXFOLD_DATA_DIR.
 # The prefix is under /tmp, outside the build folder: a binary inside the build folder may fall
 # back to the source tree (host/study/figures.hpp), an installed one must not.
-# Usage: run.sh BUILD_DIR CMAKE_COMMAND CXX_COMPILER GENERATOR
+# Usage: run.sh BUILD_DIR CMAKE_COMMAND CXX_COMPILER GENERATOR [CXX_FLAGS [LINKER_FLAGS]]
+# (the build's CMAKE_CXX_FLAGS and CMAKE_EXE_LINKER_FLAGS, e.g. -fsanitize=... of the asan
+# preset, whose static libraries cannot link without the sanitizer runtime).
 set -u
-BUILD="$1" CMAKE="$2" CXX="$3" GEN="$4"
+BUILD="$1" CMAKE="$2" CXX="$3" GEN="$4" CXXFLAGS_BUILD="${5:-}" LDFLAGS_BUILD="${6:-}"
+read -r -a EXTRA_FLAGS <<<"$CXXFLAGS_BUILD $LDFLAGS_BUILD"
 SRC="$(cd "$(dirname "$0")/../.." && pwd)"
 PY=/usr/bin/python3
 fail=0
@@ -64,7 +67,8 @@ check_not grep -rq "$SRC\|$BUILD" "$P/$LIBDIR/cmake/cortexfold" "the CMake packa
 # 2. find_package(cortexfold)
 D="$T/downstream-build"
 run "configure the downstream project" -- "$CMAKE" -S "$SRC/tests/install/downstream" -B "$D" -G "$GEN" \
-  -DCMAKE_CXX_COMPILER="$CXX" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$P"
+  -DCMAKE_CXX_COMPILER="$CXX" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$P" \
+  -DCMAKE_CXX_FLAGS="$CXXFLAGS_BUILD" -DCMAKE_EXE_LINKER_FLAGS="$LDFLAGS_BUILD"
 run "build the downstream project" -- "$CMAKE" --build "$D" -j2
 run "one_tet_energy (CMake package)" -- "$D/one_tet_energy"
 check grep -q "elastic energy 0.00" <<<"$OUT" "one_tet_energy printed: $OUT"
@@ -77,11 +81,11 @@ export PKG_CONFIG_PATH="$P/$LIBDIR/pkgconfig"
 run "pkg-config cortexfold-kernels" -- pkg-config --cflags --libs cortexfold-kernels
 check grep -q -- "-I$P/$LIBDIR/pkgconfig/../../include/cortexfold\|-I$P/include/cortexfold" <<<"$OUT" "pkg-config include flag: $OUT"
 # shellcheck disable=SC2046
-run "compile one_tet_energy with pkg-config" -- "$CXX" -std=c++20 -O2 -o "$T/one_tet_pc" \
+run "compile one_tet_energy with pkg-config" -- "$CXX" -std=c++20 -O2 "${EXTRA_FLAGS[@]}" -o "$T/one_tet_pc" \
   "$SRC/tests/install/downstream/one_tet_energy.cpp" $(pkg-config --cflags --libs cortexfold-kernels)
 run "one_tet_energy (pkg-config)" -- "$T/one_tet_pc"
 # shellcheck disable=SC2046
-run "compile host_roundtrip with pkg-config" -- "$CXX" -std=c++20 -O2 -o "$T/host_pc" \
+run "compile host_roundtrip with pkg-config" -- "$CXX" -std=c++20 -O2 "${EXTRA_FLAGS[@]}" -o "$T/host_pc" \
   "$SRC/tests/install/downstream/host_roundtrip.cpp" $(pkg-config --cflags --libs cortexfold)
 mkdir -p "$T/work_pc"
 run "host_roundtrip (pkg-config)" -- "$T/host_pc" "$T/work_pc"

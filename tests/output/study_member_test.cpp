@@ -219,3 +219,24 @@ TEST(StudyMember, IdentityRoundTripsAsThreeRootAttributes) {
   EXPECT_EQ(f.attr_string("/", "reference_run_hash"), "5555666677778888");
   EXPECT_EQ(read_run_hash(f), "aaaabbbbccccdddd");
 }
+
+TEST(StudyMember, WavelengthArraysRoundTripAndAreNotATexture) {
+  const auto dir = cf::test::scratch_dir("study_member_wavelength");
+  StudyMemberRecord r = sample_member();
+  r.wavelength = {0.5, NAN, 0.25 + 1e-16};
+  r.wavelength_degree = {7, 0, 12};
+  const auto f = File::open_read(write(dir / "m.analysis.h5", r));
+  EXPECT_TRUE(f.exists("/wavelength") && f.exists("/wavelength_degree"));
+  const StudyMemberRecord back = read_study_member(f);
+  EXPECT_EQ(back.textures.size(), 2u);  // /wavelength is not read as a texture group
+  EXPECT_EQ(back.wavelength[0], 0.5);
+  EXPECT_TRUE(std::isnan(back.wavelength[1]));
+  EXPECT_EQ(back.wavelength[2], r.wavelength[2]);
+  EXPECT_EQ(back.wavelength_degree, r.wavelength_degree);
+  // without them (the default) nothing is written
+  EXPECT_FALSE(File::open_read(write(dir / "plain.analysis.h5", sample_member())).exists("/wavelength"));
+  // one per step, both or neither
+  r.wavelength_degree.pop_back();
+  auto g = File::create(dir / "bad.analysis.h5");
+  EXPECT_THROW(write_study_member(g, r), std::invalid_argument);
+}

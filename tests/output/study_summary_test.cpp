@@ -182,3 +182,23 @@ TEST(StudySummary, MemberHashesRoundTripInMemberOrderAsJsonObjects) {
         << w;
   }
 }
+
+TEST(StudySummary, WavelengthGridsRoundTripWithTheGridShape) {
+  const auto dir = cf::test::scratch_dir("study_summary_wavelength");
+  StudySummaryRecord r = sample_summary();
+  EXPECT_FALSE(File::open_read(write(dir / "plain.h5", r)).exists("/wavelength"));  // off by default
+  for (size_t i = 0; i < 12; ++i) {
+    r.wavelength.push_back(i == 4 ? NAN : 0.1 * static_cast<double>(i + 1));
+    r.wavelength_degree.push_back(i == 4 ? 0 : static_cast<double>(3 + i));
+  }
+  const auto f = File::open_read(write(dir / "summary.h5", r));
+  EXPECT_EQ(f.dims("/wavelength"), (std::vector<hsize_t>{2, 2, 3}));
+  const StudySummaryRecord back = read_study_summary(f);
+  EXPECT_TRUE(std::isnan(back.wavelength[4]));
+  StudySummaryRecord cmp = back;
+  cmp.wavelength[4] = r.wavelength[4] = 0;  // NaN != NaN: compare the rest exactly
+  EXPECT_EQ(cmp, r);
+  r.wavelength.pop_back();
+  auto g = File::create(dir / "bad.h5");
+  EXPECT_THROW(write_study_summary(g, r), std::invalid_argument);
+}

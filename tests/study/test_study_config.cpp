@@ -19,6 +19,9 @@ TEST(StudyConfig, EmbeddedDefaultIsA3x3GridOnAGradedEllipsoid) {
   EXPECT_DOUBLE_EQ(c.generate->h, 0.028);
   EXPECT_EQ(c.snapshot_t, (std::vector<double>{0.0112, 0.2012, 0.4919}));
   EXPECT_EQ(c.textures.size(), 2u);
+  EXPECT_FALSE(c.wavelength);  // [analysis] wavelength: off unless asked for
+  EXPECT_TRUE(
+      parse_study_config("[mesh.generate]\nsize = 0.1\n[analysis]\nwavelength = true\n", "s.toml", ".").wavelength);
 }
 
 TEST(StudyConfig, PaperConfigHasThe121MembersAndSeedTimeStep) {
@@ -58,6 +61,7 @@ TEST(StudyConfig, RejectsBadValuesNamingTheKey) {
   expect_usage("[mesh.generate]\nsize = 0.1\n[snapshots]\nsteps = [-5]\n", "snapshots.steps");
   expect_usage("[mesh.generate]\nsize = 0.1\n[analysis]\ntextures = [\"A7\"]\n", "A7");
   expect_usage("[mesh.generate]\nsize = 0.1\n[analysis]\nmass = \"heavy\"\n", "analysis.mass");
+  expect_usage("[mesh.generate]\nsize = 0.1\n[analysis]\nwavelength = \"yes\"\n", "analysis.wavelength");
   expect_usage("[mesh]\npath = \"x.mesh\"\n[mesh.generate]\nsize = 0.1\n", "not both");
   expect_usage("[grid]\na = [1, 1, 0]\n", "[mesh]");
   expect_usage("[mesh.generate]\nsize = 0.1\n[mechanics]\nmu_grey = 2\n", "mu_grey");
