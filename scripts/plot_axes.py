@@ -8,7 +8,8 @@ seed paper's (a, b) study); run alone:
 
 Writes, per quantity Q (gi = the gyrification index; corr_<texture> = Pearson r of the member's
 texture against the reference member's, plain weighting; wavelength = the fold wavelength, when
-the study stored it: [analysis] wavelength = true), sweep_<Q>.png:
+the study stored it: [analysis] wavelength = true; left out where GI < 1.02, no folds yet),
+sweep_<Q>.png:
   one axis (or a zip of axes)   Q against the axis, one curve per snapshot step
   two axes (product)            heatmaps over the two axes, one panel per snapshot step
   three axes (product)          small multiples: rows = snapshot steps, columns = values of the
@@ -31,6 +32,11 @@ try:
     import matplotlib.pyplot as plt
 except ImportError as e:  # pragma: no cover - environment problem
     sys.exit(f"plot_axes.py: {e}; run with /usr/bin/python3 (Debian's python3-h5py, python3-matplotlib)")
+
+
+# GI from which a surface counts as folded in the wavelength figure (tests/cli/slow_fold_wavelength.sh
+# uses the same threshold for "folds formed").
+FOLDED_GI = 1.02
 
 
 def default_save(fig, path):
@@ -58,7 +64,12 @@ def quantities(f):
     if "gi" in f:
         out.append(("gi", "GI", f["gi"][()]))
     if "wavelength" in f:  # [analysis] wavelength = true
-        out.append(("wavelength", "fold wavelength (normalised length)", f["wavelength"][()]))
+        # A surface that has not folded still has a dominant degree (the global shape or the
+        # mesh limit): the figure leaves it out (n/a) where GI < FOLDED_GI; the summary keeps it.
+        W = f["wavelength"][()].astype(float)
+        if "gi" in f:
+            W = np.where(f["gi"][()] >= FOLDED_GI, W, np.nan)
+        out.append(("wavelength", f"fold wavelength (normalised length; n/a: GI < {FOLDED_GI})", W))
     if "corr" in f:
         for tex in sorted(f["corr"].keys()):
             if "plain" in f["corr"][tex]:
