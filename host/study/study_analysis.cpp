@@ -256,6 +256,10 @@ h5::StudySummaryRecord gather_summary(const StudyConfig& cfg, const StudyPrepare
       throw DataError("stale-member", fmt::format("{}: member {} ({}) was analysed at other snapshot steps than this "
                                                   "study's; delete the file to recompute it",
                                                   path.string(), m.index, m.name()));
+    if (cfg.wavelength && recs.back().wavelength.size() != own.size())
+      throw DataError("stale-member", fmt::format("{}: member {} ({}) has no fold wavelength ([analysis] "
+                                                  "wavelength); delete the file to recompute it",
+                                                  path.string(), m.index, m.name()));
   }
   auto cell = [&](const Member& m, size_t s) { return s * nm + static_cast<size_t>(m.index); };
   auto grid_of = [&](auto pick) {
@@ -271,12 +275,6 @@ h5::StudySummaryRecord gather_summary(const StudyConfig& cfg, const StudyPrepare
   S.norm_b = grid_of([](const h5::StudyMemberRecord& r) -> const std::vector<double>& { return r.norm_b; });
   S.gi = grid_of([](const h5::StudyMemberRecord& r) -> const std::vector<double>& { return r.gi; });
   if (cfg.wavelength) {
-    for (size_t i = 0; i < members.size(); ++i)
-      if (recs[i].wavelength.size() != ns)
-        throw DataError("stale-member", fmt::format("{}: member {} ({}) has no fold wavelength ([analysis] "
-                                                    "wavelength); delete the file to recompute it",
-                                                    member_analysis_path(cfg.out_dir, members[i]).string(),
-                                                    members[i].index, members[i].name()));
     S.wavelength = grid_of([](const h5::StudyMemberRecord& r) -> const std::vector<double>& { return r.wavelength; });
     S.wavelength_degree =
         grid_of([](const h5::StudyMemberRecord& r) -> const std::vector<double>& { return r.wavelength_degree; });
