@@ -1,11 +1,15 @@
 // Whole-surface analysis benchmark: for brain-like perturbed icospheres of ~10k, 40k, 160k
 // (and with --large 640k) vertices, times each phase of analyze_surface (input checks,
-// operators, textures A1+A2, heat smoothing, 10 eigenpairs, nodal domains + selection,
+// operators, textures A1+A2, fold descriptors (principal curvatures, sulcal depth, wavelength),
+// heat smoothing, 10 eigenpairs, nodal domains + selection,
 // spherical map + quality, convex hull) plus resampling against a second surface and the
 // correlations, and prints one PERFORMANCE line per size with the peak RSS.
-//   bench_analysis [--smoke] [--large] [--levels 5,6,7] [--eigenpairs 10] [--no-overlap] [--hash]
+//   bench_analysis [--smoke] [--large] [--levels 5,6,7] [--eigenpairs 10] [--no-overlap] [--no-descriptors]
+//                  [--hash]
+// --no-descriptors: the analysis without the fold descriptors (as a study's comparisons run it).
 // --hash adds a HASH line per size: FNV-1a of the bytes of the smoothed texture, eigenvalues,
-// eigenvectors, sphere map, resampled texture and both r (a bit-identity check between builds
+// eigenvectors, sphere map, resampled texture, fold descriptors (shape index, curvedness,
+// sulcal depth, wavelength power spectrum) and both r (a bit-identity check between builds
 // or thread counts; the timings are not hashed).
 // --smoke runs one tiny size (642 vertices) quickly (ctest). Reference (analysis.md): LaPy/
 // scipy take 0.22 / 1.3 / 8.2 / 52 s for 10 eigenpairs at 10k / 40k / 160k / 640k.
@@ -56,10 +60,12 @@ int main(int argc, char** argv) {
   cf::tune_allocator_for_large_arrays();
   std::vector<int> levels = {5, 6, 7};
   int eigenpairs = 10;
-  bool overlap = true, hash = false;
+  bool overlap = true, hash = false, descriptors = true;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--no-overlap")) {
       overlap = false;
+    } else if (!std::strcmp(argv[i], "--no-descriptors")) {
+      descriptors = false;
     } else if (!std::strcmp(argv[i], "--hash")) {
       hash = true;
     } else if (!std::strcmp(argv[i], "--smoke")) {
@@ -74,21 +80,24 @@ int main(int argc, char** argv) {
     } else if (!std::strcmp(argv[i], "--eigenpairs") && i + 1 < argc) {
       eigenpairs = std::atoi(argv[++i]);
     } else {
-      fmt::print(stderr, "usage: {} [--smoke] [--large] [--levels 5,6,7] [--eigenpairs 10] [--no-overlap] [--hash]\n",
+      fmt::print(stderr,
+                 "usage: {} [--smoke] [--large] [--levels 5,6,7] [--eigenpairs 10] [--no-overlap] [--no-descriptors] "
+                 "[--hash]\n",
                  argv[0]);
       return 2;
     }
   }
   fmt::print("bench_analysis: {} OpenMP threads, {} eigenpairs, texture A2, consistent mass\n", omp_get_max_threads(),
              eigenpairs);
-  fmt::print("{:>8} {:>7} {:>7} {:>7} {:>7} {:>7} {:>7} {:>7} {:>7} {:>7} {:>8} {:>8}\n", "vertices", "check", "ops",
-             "tex", "smooth", "eigen", "select", "map", "hull", "resamp", "total_s", "peakMB");
+  fmt::print("{:>8} {:>7} {:>7} {:>7} {:>7} {:>7} {:>7} {:>7} {:>7} {:>7} {:>7} {:>8} {:>8}\n", "vertices", "check",
+             "ops", "tex", "desc", "smooth", "eigen", "select", "map", "hull", "resamp", "total_s", "peakMB");
   for (int level : levels) {
     const SurfaceMesh A = make_brainlike_surface(level, 0.04, 9.0);
     const SurfaceMesh B = make_brainlike_surface(level, 0.05, 9.0);  // the "second surface"
     CompareOptions opt;
     opt.eigen.num_pairs = eigenpairs;
     opt.overlap_chains = overlap;
+    opt.descriptors = descriptors;
     const double T = default_smoothing_time(4.0 * 3.14159);
     SurfaceAnalysis b = analyze_surface(B, opt, T);  // untimed: the other side
     // Only B's map, texture and vertex areas are needed for the resampling: drop its
@@ -110,9 +119,10 @@ int main(int argc, char** argv) {
     const double tr = std::chrono::duration<double>(t2 - t1).count();
     const PhaseTimes& p = a.times;
     fmt::print(
-        "{:>8} {:>7.3f} {:>7.3f} {:>7.3f} {:>7.3f} {:>7.3f} {:>7.3f} {:>7.3f} {:>7.3f} {:>7.3f} {:>8.3f} {:>8.1f}\n",
-        A.num_vertices(), p.check, p.operators, p.textures, p.smoothing, p.eigen, p.selection, p.map, p.shape, tr,
-        ta + tr, peak_rss_mb());
+        "{:>8} {:>7.3f} {:>7.3f} {:>7.3f} {:>7.3f} {:>7.3f} {:>7.3f} {:>7.3f} {:>7.3f} {:>7.3f} {:>7.3f} {:>8.3f} "
+        "{:>8.1f}\n",
+        A.num_vertices(), p.check, p.operators, p.textures, p.descriptors, p.smoothing, p.eigen, p.selection, p.map,
+        p.shape, tr, ta + tr, peak_rss_mb());
     fmt::print(
         "PERFORMANCE vertices={} total_s={:.3f} eigen_s={:.3f} eigen_backend={} arpack_restarts={} "
         "solves={} residual={:.1e} r={:.5f} r_area={:.5f} fallbacks={} peak_rss_mb={:.1f}\n",
@@ -125,6 +135,10 @@ int main(int argc, char** argv) {
       f.mat(a.eig.vectors);
       f.mat(a.sphere);
       f.mat(a_on_b);
+      f.mat(a.shape_index);
+      f.mat(a.curvedness);
+      f.mat(a.sulcal_depth);
+      f.mat(a.wavelength.power);
       f.bytes(&r.r, sizeof r.r);
       f.bytes(&rw.r, sizeof rw.r);
       fmt::print("HASH vertices={} threads={} analysis_fnv1a={:016x} r={:.17g} r_area={:.17g} lambda_9={:.17g}\n",

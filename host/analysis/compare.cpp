@@ -6,6 +6,7 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <optional>
 
 #include "host/analysis/smoothing.hpp"
 #include "host/analysis/sparse_cholesky.hpp"
@@ -62,14 +63,25 @@ SurfaceAnalysis analyze_surface(const SurfaceMesh& s, const CompareOptions& opt,
   r.a2 = mean_curvature_cotangent(s, op, N);
   r.times.textures = sw.lap();
 
-  // Fold descriptors (host/analysis/descriptors.hpp); SD needs the convex hull.
-  if (opt.descriptors || opt.texture == TextureKind::ShapeIndex || opt.texture == TextureKind::Curvedness) {
+  // Fold descriptors (host/analysis/descriptors.hpp): k1/k2, SI and CV from the surface, SD
+  // from its convex hull. Computed here only when the compared texture is one of them (it is
+  // smoothed next); otherwise in the smoothing chain below, beside the eigen chain, with the
+  // one hull that the global shape uses.
+  const bool texture_is_curvature = opt.texture == TextureKind::ShapeIndex || opt.texture == TextureKind::Curvedness;
+  const bool want_curvatures = opt.descriptors || texture_is_curvature;
+  const bool want_depth = (opt.descriptors && opt.global_shape) || opt.texture == TextureKind::SulcalDepth;
+  std::optional<ConvexHull> hull;
+  auto curvature_descriptors = [&]() {
     r.curvatures = principal_curvatures(s, N);
     r.shape_index = shape_index(r.curvatures);
     r.curvedness = curvedness(r.curvatures);
-  }
-  if ((opt.descriptors && opt.global_shape) || opt.texture == TextureKind::SulcalDepth)
-    r.sulcal_depth = sulcal_depth(s);
+  };
+  auto depth_descriptor = [&]() {
+    if (!hull) hull = convex_hull(s.V);
+    r.sulcal_depth = sulcal_depth(s, *hull);
+  };
+  if (texture_is_curvature) curvature_descriptors();
+  if (opt.texture == TextureKind::SulcalDepth) depth_descriptor();
   r.times.descriptors = sw.lap();
 
   const Eigen::VectorXd& raw = [&]() -> const Eigen::VectorXd& {
@@ -93,23 +105,32 @@ SurfaceAnalysis analyze_surface(const SurfaceMesh& s, const CompareOptions& opt,
   so.total_time = smooth_time;
   so.steps = opt.smooth_steps;
   so.force_simplicial = opt.eigen.force_simplicial;
-  // The smoothing chain (factor M + dtau K, N solves; then the convex hull) and the eigen
-  // chain (factor K - sigma M, ARPACK) are independent: with >= 2 threads they run side by side,
-  // one thread each (measured on a 164k-vertex surface: whole analysis 3.6-4.0 s instead of
-  // 5.0-5.9 s one after the other, bench/bench_analysis --levels 7 [--no-overlap]). The
+  // The smoothing chain (factor M + dtau K, N solves; then the convex hull, the global shape and
+  // the fold descriptors of the surface) and the eigen chain (factor K - sigma M, ARPACK) are
+  // independent: with >= 2 threads they run side by side, one thread each (measured on a
+  // 164k-vertex surface: whole analysis 3.6-4.0 s instead of 5.0-5.9 s one after the other,
+  // bench/bench_analysis --levels 7 [--no-overlap], before the descriptors existed; with them
+  // the two chains take 2.2 and 2.7 s at 1 thread, docs/solver.md "Analysis speed"). The
   // sequential path is a plain call, not an `if (false)` parallel region: inside one, CHOLMOD +
   // OpenBLAS ran 5x slower here.
   // Each chain is sequential inside (BLAS pinned to one thread, nested OpenMP regions inactive),
   // so the bits do not depend on the thread count (the symbolic analysis does not change the
   // factor's values); the cost is a second symbolic analysis and two factors alive at once.
-  double t_smooth = 0, t_shape = 0, t_eigen = 0;
+  double t_smooth = 0, t_shape = 0, t_eigen = 0, t_descriptors = 0;
   auto smoothing_chain = [&](SparseCholesky& chol, bool release) {
     Stopwatch w;
     r.texture = heat_smooth(op.K, Mused, raw, so, &chol);
     if (release) chol.clear();
     t_smooth = w.lap();
-    if (opt.global_shape) r.shape = global_shape(s);
+    if (opt.global_shape) {
+      if (!hull) hull = convex_hull(s.V);
+      r.shape = global_shape(s, *hull);
+    }
     t_shape = w.lap();
+    if (want_curvatures && !texture_is_curvature) curvature_descriptors();
+    if (want_depth && opt.texture != TextureKind::SulcalDepth) depth_descriptor();
+    hull.reset();
+    t_descriptors = w.lap();
   };
   auto eigen_chain = [&](SparseCholesky& chol) {
     Stopwatch w;
@@ -152,6 +173,7 @@ SurfaceAnalysis analyze_surface(const SurfaceMesh& s, const CompareOptions& opt,
   }
   r.times.smoothing = t_smooth;
   r.times.shape = t_shape;
+  r.times.descriptors += t_descriptors;
   r.times.eigen = t_eigen;
   r.times.overlapped = side_by_side;
   sw.lap();

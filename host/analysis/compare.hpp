@@ -58,7 +58,8 @@ struct CompareOptions {
 };
 
 /// Wall-clock seconds per phase (informational; never asserted). With `overlapped`, smoothing
-/// + shape ran at the same time as eigen (wall time of the pair = the larger of the two).
+/// + shape + the descriptors of the surface (k1/k2, SI, CV, SD; not the wavelength, which needs
+/// the map) ran at the same time as eigen (wall time of the pair = the larger of the two).
 struct PhaseTimes {
   double check = 0, operators = 0, textures = 0, descriptors = 0, smoothing = 0, eigen = 0, selection = 0, map = 0,
          shape = 0;

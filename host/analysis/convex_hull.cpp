@@ -156,14 +156,15 @@ ConvexHull convex_hull(const MatX3r& P) {
   return h;
 }
 
-GlobalShape global_shape(const SurfaceMesh& s) {
+GlobalShape global_shape(const SurfaceMesh& s) { return global_shape(s, convex_hull(s.V)); }
+
+GlobalShape global_shape(const SurfaceMesh& s, const ConvexHull& h) {
   GlobalShape g;
   for (Eigen::Index f = 0; f < s.F.rows(); ++f) {
     const Eigen::Vector3d a = s.V.row(s.F(f, 0)), b = s.V.row(s.F(f, 1)), c = s.V.row(s.F(f, 2));
     g.area += 0.5 * (b - a).cross(c - a).norm();
     g.volume += a.dot(b.cross(c)) / 6.0;
   }
-  const ConvexHull h = convex_hull(s.V);
   g.hull_area = h.area;
   g.hull_volume = h.volume;
   g.gyrification_index = h.area > 0 ? g.area / h.area : 0.0;

@@ -36,5 +36,7 @@ struct GlobalShape {
 };
 
 GlobalShape global_shape(const SurfaceMesh& s);
+/// The same with the hull of s.V already computed (convex_hull(s.V)).
+GlobalShape global_shape(const SurfaceMesh& s, const ConvexHull& hull);
 
 }  // namespace cf::analysis

@@ -192,9 +192,14 @@ Eigen::VectorXd sulcal_depth(const SurfaceMesh& s, const ConvexHull& hull) {
     throw DataError("degenerate-points", (s.source.empty() ? std::string("surface") : s.source) +
                                              ": the convex hull has no facet of positive area");
   // Samples: the centroids of the n x n subdivision of each facet (n = ceil(r / rho), at most
-  // 64), so every point of a facet lies within rho_eff of one of its samples.
+  // 64), so every point of a facet lies within rho_eff of one of its samples. Any rho gives the
+  // same depths (the search below always reaches the nearest facet; the value is the same plane
+  // distance); rho only trades the tree's size against the hits per search. 4 x the median
+  // facet radius, measured on a 164k-vertex brain-like surface (1 thread, bench_analysis
+  // --levels 7): 1 x: 6.2 M samples, 241 hits, 3.0 s; 4 x: 0.44 M, 120 hits, 0.8 s; 16 x: 63 k,
+  // 188 hits, 1.0 s; 64 x: 1 229 hits, 2.0 s.
   std::nth_element(radii.begin(), radii.begin() + static_cast<std::ptrdiff_t>(radii.size() / 2), radii.end());
-  const double rho = radii[radii.size() / 2];
+  const double rho = 4.0 * radii[radii.size() / 2];
   std::vector<std::uint32_t> owner;
   std::vector<double> pts;
   double rho_eff = 0;
@@ -242,7 +247,37 @@ Eigen::VectorXd sulcal_depth(const SurfaceMesh& s, const ConvexHull& hull) {
   return depth;
 }
 
-void real_spherical_harmonics(const Eigen::Vector3d& p, int l_max, double* out) {
+namespace {
+// The vertex-independent factors of the Legendre recurrence for l = 0..l_max (index l (l_max + 1) + m,
+// m <= l): computed once per call of fold_wavelength instead of once per vertex, where their
+// square roots and divisions were most of its cost (3.6 of 3.7 s on a 164k-vertex surface). Each
+// entry is the same expression as before, so the harmonics keep their bits.
+struct LegendreRecurrence {
+  int l_max = 0;
+  std::vector<double> a, b;  // Pbar_lm = a_lm (z Pbar_{l-1,m} - b_lm Pbar_{l-2,m}), l >= m + 2
+  std::vector<double> diag;  // Pbar_mm = diag_m st Pbar_{m-1,m-1}, m >= 1
+  std::vector<double> next;  // Pbar_{m+1,m} = next_m z Pbar_mm
+  explicit LegendreRecurrence(int L)
+      : l_max(L),
+        a(static_cast<size_t>((L + 1) * (L + 1))),
+        b(a.size()),
+        diag(static_cast<size_t>(L + 1)),
+        next(diag.size()) {
+    for (int m = 0; m <= L; ++m) {
+      if (m > 0) diag[static_cast<size_t>(m)] = std::sqrt((2.0 * m + 1.0) / (2.0 * m));
+      next[static_cast<size_t>(m)] = std::sqrt(2.0 * m + 3.0);
+      for (int l = m + 2; l <= L; ++l) {
+        const double ll = static_cast<double>(l) * l, mm = static_cast<double>(m) * m;
+        const auto k = static_cast<size_t>(l * (L + 1) + m);
+        a[k] = std::sqrt((4.0 * ll - 1.0) / (ll - mm));
+        b[k] = std::sqrt(((l - 1.0) * (l - 1.0) - mm) / (4.0 * (l - 1.0) * (l - 1.0) - 1.0));
+      }
+    }
+  }
+};
+
+void real_spherical_harmonics(const Eigen::Vector3d& p, const LegendreRecurrence& rec, double* out) {
+  const int l_max = rec.l_max;
   const double len = p.norm();
   const double z = len > 0 ? std::clamp(p.z() / len, -1.0, 1.0) : 1.0;
   const double st = len > 0 ? std::hypot(p.x(), p.y()) / len : 0.0;
@@ -252,7 +287,7 @@ void real_spherical_harmonics(const Eigen::Vector3d& p, int l_max, double* out) 
   double pmm = 1.0 / std::sqrt(4.0 * std::numbers::pi);
   for (int m = 0; m <= l_max; ++m) {
     if (m > 0) {
-      pmm *= std::sqrt((2.0 * m + 1.0) / (2.0 * m)) * st;
+      pmm *= rec.diag[static_cast<size_t>(m)] * st;
       const double c = cm * c1 - sm * s1;
       sm = sm * c1 + cm * s1;
       cm = c;
@@ -263,12 +298,10 @@ void real_spherical_harmonics(const Eigen::Vector3d& p, int l_max, double* out) 
       if (l == m) {
         pl = pmm;
       } else if (l == m + 1) {
-        pl = std::sqrt(2.0 * m + 3.0) * z * pmm;
+        pl = rec.next[static_cast<size_t>(m)] * z * pmm;
       } else {
-        const double ll = static_cast<double>(l) * l, mm = static_cast<double>(m) * m;
-        const double a = std::sqrt((4.0 * ll - 1.0) / (ll - mm));
-        const double b = std::sqrt(((l - 1.0) * (l - 1.0) - mm) / (4.0 * (l - 1.0) * (l - 1.0) - 1.0));
-        pl = a * (z * p1 - b * p2);
+        const auto k = static_cast<size_t>(l * (l_max + 1) + m);
+        pl = rec.a[k] * (z * p1 - rec.b[k] * p2);
       }
       if (l > m) {
         p2 = p1;
@@ -283,6 +316,74 @@ void real_spherical_harmonics(const Eigen::Vector3d& p, int l_max, double* out) 
       }
     }
   }
+}
+
+// The same harmonics for kLanes unit vectors at once: out[k * kLanes + q] is harmonic k at
+// point q. Every lane does the scalar function's operations in its order (no FMA contraction
+// in the host code), so each value has the scalar function's bits; the lanes only let the
+// compiler use vector registers for the recurrence (1.9 -> 0.5 s on a 164k-vertex surface).
+constexpr int kLanes = 4;
+void real_spherical_harmonics_for_lanes(const Eigen::Vector3d* p, const LegendreRecurrence& rec, double* out) {
+  const int l_max = rec.l_max;
+  double z[kLanes], st[kLanes], c1[kLanes], s1[kLanes], cm[kLanes], sm[kLanes], pmm[kLanes];
+  for (int q = 0; q < kLanes; ++q) {
+    const double len = p[q].norm();
+    z[q] = len > 0 ? std::clamp(p[q].z() / len, -1.0, 1.0) : 1.0;
+    st[q] = len > 0 ? std::hypot(p[q].x(), p[q].y()) / len : 0.0;
+    const double phi = std::atan2(p[q].y(), p[q].x());
+    c1[q] = std::cos(phi);
+    s1[q] = std::sin(phi);
+    cm[q] = 1;
+    sm[q] = 0;
+    pmm[q] = 1.0 / std::sqrt(4.0 * std::numbers::pi);
+  }
+  for (int m = 0; m <= l_max; ++m) {
+    if (m > 0) {
+      const double dg = rec.diag[static_cast<size_t>(m)];
+      for (int q = 0; q < kLanes; ++q) {
+        pmm[q] *= dg * st[q];
+        const double c = cm[q] * c1[q] - sm[q] * s1[q];
+        sm[q] = sm[q] * c1[q] + cm[q] * s1[q];
+        cm[q] = c;
+      }
+    }
+    double p2[kLanes], p1[kLanes], pl[kLanes];
+    for (int q = 0; q < kLanes; ++q) {
+      p2[q] = 0;
+      p1[q] = pmm[q];
+    }
+    for (int l = m; l <= l_max; ++l) {
+      if (l == m) {
+        for (int q = 0; q < kLanes; ++q) pl[q] = pmm[q];
+      } else if (l == m + 1) {
+        const double nx = rec.next[static_cast<size_t>(m)];
+        for (int q = 0; q < kLanes; ++q) pl[q] = nx * z[q] * pmm[q];
+      } else {
+        const auto k = static_cast<size_t>(l * (l_max + 1) + m);
+        const double a = rec.a[k], b = rec.b[k];
+        for (int q = 0; q < kLanes; ++q) pl[q] = a * (z[q] * p1[q] - b * p2[q]);
+      }
+      if (l > m)
+        for (int q = 0; q < kLanes; ++q) {
+          p2[q] = p1[q];
+          p1[q] = pl[q];
+        }
+      const int base = l * l + l;
+      if (m == 0) {
+        for (int q = 0; q < kLanes; ++q) out[base * kLanes + q] = pl[q];
+      } else {
+        for (int q = 0; q < kLanes; ++q) {
+          out[(base + m) * kLanes + q] = std::numbers::sqrt2 * pl[q] * cm[q];
+          out[(base - m) * kLanes + q] = std::numbers::sqrt2 * pl[q] * sm[q];
+        }
+      }
+    }
+  }
+}
+}  // namespace
+
+void real_spherical_harmonics(const Eigen::Vector3d& p, int l_max, double* out) {
+  real_spherical_harmonics(p, LegendreRecurrence(l_max), out);
 }
 
 FoldWavelength fold_wavelength(const MatX3r& S, const MatX3i& F, const Eigen::VectorXd& H, double area,
@@ -327,18 +428,40 @@ FoldWavelength fold_wavelength(const MatX3r& S, const MatX3i& F, const Eigen::Ve
   constexpr Eigen::Index kBlocks = 64;
   const Eigen::Index chunk = (nv + kBlocks - 1) / kBlocks;
   Eigen::MatrixXd part = Eigen::MatrixXd::Zero(nc, kBlocks);
+  const LegendreRecurrence rec(L);
 #pragma omp parallel
   {
-    std::vector<double> y(static_cast<size_t>(nc));
+    // Vertices with g != 0 in block order, kLanes at a time; part(k, blk) gets the lanes' terms
+    // in vertex order, as a loop over single vertices would add them. A short last group is
+    // padded with g = 0 at the pole, whose terms (+-0) leave every sum's bits unchanged.
+    std::vector<double> y(static_cast<size_t>(nc) * kLanes);
+    Eigen::Vector3d pts[kLanes];
+    double gs[kLanes];
 #pragma omp for schedule(dynamic, 1)
     for (Eigen::Index blk = 0; blk < kBlocks; ++blk) {
       const Eigen::Index b = blk * chunk, e = std::min(nv, b + chunk);
+      int filled = 0;
+      auto flush = [&]() {
+        for (int q = filled; q < kLanes; ++q) {
+          pts[q] = Eigen::Vector3d::UnitZ();
+          gs[q] = 0;
+        }
+        real_spherical_harmonics_for_lanes(pts, rec, y.data());
+        for (int k = 0; k < nc; ++k) {
+          double acc = part(k, blk);
+          for (int q = 0; q < kLanes; ++q) acc += gs[q] * y[static_cast<size_t>(k) * kLanes + static_cast<size_t>(q)];
+          part(k, blk) = acc;
+        }
+        filled = 0;
+      };
       for (Eigen::Index i = b; i < e; ++i) {
         const double g = wt[i] * (H[i] - hbar);
         if (g == 0) continue;
-        real_spherical_harmonics(S.row(i).transpose(), L, y.data());
-        for (int k = 0; k < nc; ++k) part(k, blk) += g * y[static_cast<size_t>(k)];
+        pts[filled] = S.row(i).transpose();
+        gs[filled] = g;
+        if (++filled == kLanes) flush();
       }
+      if (filled > 0) flush();
     }
   }
   Eigen::VectorXd c = Eigen::VectorXd::Zero(nc);

@@ -324,6 +324,51 @@ TEST(Descriptors, WavelengthStatusesAndTheSameBitsForAnyThreadCount) {
   for (Eigen::Index l = 0; l < w1.power.size(); ++l) EXPECT_EQ(w1.power[l], w2.power[l]);
 }
 
+TEST(Descriptors, WavelengthSpectrumHasTheBitsOfTheSumOfPointHarmonics) {
+  // fold_wavelength evaluates the harmonics four vertices at a time from a table of the
+  // recurrence factors; the spectrum must equal, bit for bit, the sum of the single-point
+  // real_spherical_harmonics in the same order (64 blocks of vertices, each summed in vertex
+  // order, then the blocks in order). 2 562 vertices: blocks of 41, so the last group of each
+  // block is padded.
+  const SurfaceMesh s = bumpy_sphere(4, 6, 2, 0.03);
+  const MatX3r S = s.V.rowwise().normalized();
+  const Eigen::VectorXd H = mean_curvature_cotangent(s, assemble_operators(s), vertex_normals_area_weighted(s));
+  const FoldWavelength w = fold_wavelength(S, s.F, H, 4 * std::numbers::pi);
+  ASSERT_EQ(w.status, "OK");
+  const Eigen::Index nv = s.V.rows();
+  Eigen::VectorXd wt = Eigen::VectorXd::Zero(nv);
+  for (Eigen::Index f = 0; f < s.F.rows(); ++f) {
+    const Eigen::Vector3d a = S.row(s.F(f, 0)), b = S.row(s.F(f, 1)), c = S.row(s.F(f, 2));
+    const double om = std::abs(2.0 * std::atan2(a.dot(b.cross(c)), 1.0 + a.dot(b) + b.dot(c) + c.dot(a)));
+    for (int k = 0; k < 3; ++k) wt[s.F(f, k)] += om / 3.0;
+  }
+  double wsum = 0, hsum = 0;
+  for (Eigen::Index i = 0; i < nv; ++i) {
+    wsum += wt[i];
+    hsum += wt[i] * H[i];
+  }
+  const double hbar = hsum / wsum;
+  const int L = w.l_max, nc = (L + 1) * (L + 1);
+  const Eigen::Index chunk = (nv + 63) / 64;
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(nc);
+  std::vector<double> y(static_cast<size_t>(nc));
+  for (Eigen::Index blk = 0; blk < 64; ++blk) {
+    Eigen::VectorXd part = Eigen::VectorXd::Zero(nc);
+    for (Eigen::Index i = blk * chunk; i < std::min(nv, (blk + 1) * chunk); ++i) {
+      const double g = wt[i] * (H[i] - hbar);
+      if (g == 0) continue;
+      real_spherical_harmonics(S.row(i).transpose(), L, y.data());
+      for (int k = 0; k < nc; ++k) part[k] += g * y[static_cast<size_t>(k)];
+    }
+    c += part;
+  }
+  for (int l = 1; l <= L; ++l) {
+    double p = 0;
+    for (int m = -l; m <= l; ++m) p += c[l * l + l + m] * c[l * l + l + m];
+    EXPECT_EQ(w.power[l], p) << l;
+  }
+}
+
 TEST(Descriptors, EveryDescriptorIsATextureOfTheComparisonAndTheAnalysisFile) {
   const SurfaceMesh a = make_brainlike_surface(4, 0.04, 9.0);
   for (TextureKind t : {TextureKind::SulcalDepth, TextureKind::ShapeIndex, TextureKind::Curvedness}) {
