@@ -276,52 +276,12 @@ struct LegendreRecurrence {
   }
 };
 
-void real_spherical_harmonics(const Eigen::Vector3d& p, const LegendreRecurrence& rec, double* out) {
-  const int l_max = rec.l_max;
-  const double len = p.norm();
-  const double z = len > 0 ? std::clamp(p.z() / len, -1.0, 1.0) : 1.0;
-  const double st = len > 0 ? std::hypot(p.x(), p.y()) / len : 0.0;
-  const double phi = std::atan2(p.y(), p.x());
-  const double c1 = std::cos(phi), s1 = std::sin(phi);
-  double cm = 1, sm = 0;  // cos(m phi), sin(m phi)
-  double pmm = 1.0 / std::sqrt(4.0 * std::numbers::pi);
-  for (int m = 0; m <= l_max; ++m) {
-    if (m > 0) {
-      pmm *= rec.diag[static_cast<size_t>(m)] * st;
-      const double c = cm * c1 - sm * s1;
-      sm = sm * c1 + cm * s1;
-      cm = c;
-    }
-    double p2 = 0, p1 = pmm;  // Pbar_{l-2,m}, Pbar_{l-1,m}
-    for (int l = m; l <= l_max; ++l) {
-      double pl;
-      if (l == m) {
-        pl = pmm;
-      } else if (l == m + 1) {
-        pl = rec.next[static_cast<size_t>(m)] * z * pmm;
-      } else {
-        const auto k = static_cast<size_t>(l * (l_max + 1) + m);
-        pl = rec.a[k] * (z * p1 - rec.b[k] * p2);
-      }
-      if (l > m) {
-        p2 = p1;
-        p1 = pl;
-      }
-      const int base = l * l + l;
-      if (m == 0) {
-        out[base] = pl;
-      } else {
-        out[base + m] = std::numbers::sqrt2 * pl * cm;
-        out[base - m] = std::numbers::sqrt2 * pl * sm;
-      }
-    }
-  }
-}
-
-// The same harmonics for kLanes unit vectors at once: out[k * kLanes + q] is harmonic k at
-// point q. Every lane does the scalar function's operations in its order (no FMA contraction
-// in the host code), so each value has the scalar function's bits; the lanes only let the
-// compiler use vector registers for the recurrence (1.9 -> 0.5 s on a 164k-vertex surface).
+// The harmonics of kLanes points at once: out[k * kLanes + q] is harmonic k at point q. Each
+// lane does the same operations in the same order (no FMA contraction in the host code), so a
+// value does not depend on its lane or on the other points, and equals what the one-point
+// loop of the earlier code gave (bench_analysis --hash); the lanes only let the compiler use
+// vector registers for the recurrence (1.9 -> 0.85 s for the wavelength of a 164k-vertex
+// surface at 1 thread).
 constexpr int kLanes = 4;
 void real_spherical_harmonics_for_lanes(const Eigen::Vector3d* p, const LegendreRecurrence& rec, double* out) {
   const int l_max = rec.l_max;
@@ -383,7 +343,13 @@ void real_spherical_harmonics_for_lanes(const Eigen::Vector3d* p, const Legendre
 }  // namespace
 
 void real_spherical_harmonics(const Eigen::Vector3d& p, int l_max, double* out) {
-  real_spherical_harmonics(p, LegendreRecurrence(l_max), out);
+  // The point in lane 0, the pole in the others.
+  Eigen::Vector3d pts[kLanes];
+  for (int q = 0; q < kLanes; ++q) pts[q] = q == 0 ? p : Eigen::Vector3d::UnitZ();
+  const int nc = (l_max + 1) * (l_max + 1);
+  std::vector<double> y(static_cast<size_t>(nc) * kLanes);
+  real_spherical_harmonics_for_lanes(pts, LegendreRecurrence(l_max), y.data());
+  for (int k = 0; k < nc; ++k) out[k] = y[static_cast<size_t>(k) * kLanes];
 }
 
 FoldWavelength fold_wavelength(const MatX3r& S, const MatX3i& F, const Eigen::VectorXd& H, double area,

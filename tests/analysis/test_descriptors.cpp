@@ -325,11 +325,11 @@ TEST(Descriptors, WavelengthStatusesAndTheSameBitsForAnyThreadCount) {
 }
 
 TEST(Descriptors, WavelengthSpectrumHasTheBitsOfTheSumOfPointHarmonics) {
-  // fold_wavelength evaluates the harmonics four vertices at a time from a table of the
-  // recurrence factors; the spectrum must equal, bit for bit, the sum of the single-point
-  // real_spherical_harmonics in the same order (64 blocks of vertices, each summed in vertex
-  // order, then the blocks in order). 2 562 vertices: blocks of 41, so the last group of each
-  // block is padded.
+  // fold_wavelength evaluates the harmonics four vertices at a time, a vertex in any of the four
+  // lanes; the spectrum must equal, bit for bit, the sum of the single-point
+  // real_spherical_harmonics (always lane 0) in the same order (64 blocks of vertices, each
+  // summed in vertex order, then the blocks in order). 2 562 vertices: blocks of 41, so the
+  // last group of each block is padded.
   const SurfaceMesh s = bumpy_sphere(4, 6, 2, 0.03);
   const MatX3r S = s.V.rowwise().normalized();
   const Eigen::VectorXd H = mean_curvature_cotangent(s, assemble_operators(s), vertex_normals_area_weighted(s));
