@@ -193,8 +193,9 @@ Eigen::VectorXd sulcal_depth(const SurfaceMesh& s, const ConvexHull& hull) {
                                              ": the convex hull has no facet of positive area");
   // Samples: the centroids of the n x n subdivision of each facet (n = ceil(r / rho), at most
   // 64), so every point of a facet lies within rho_eff of one of its samples. Any rho gives the
-  // same depths (the search below always reaches the nearest facet; the value is the same plane
-  // distance); rho only trades the tree's size against the hits per search. 4 x the median
+  // same depths off the hull (the search below always reaches the nearest facet; the value is
+  // the same plane distance) up to ties within rounding between facets of one plane; rho only
+  // trades the tree's size against the hits per search. 4 x the median
   // facet radius, measured on a 164k-vertex brain-like surface (1 thread, bench_analysis
   // --levels 7): 1 x: 6.2 M samples, 241 hits, 3.0 s; 4 x: 0.44 M, 120 hits, 0.8 s; 16 x: 63 k,
   // 188 hits, 1.0 s; 64 x: 1 229 hits, 2.0 s.
@@ -223,6 +224,13 @@ Eigen::VectorXd sulcal_depth(const SurfaceMesh& s, const ConvexHull& hull) {
   RowCloud cloud{&P};
   RowKdTree<std::uint32_t> tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10));
   Eigen::VectorXd depth(nv);
+  // Hull vertices lie on the boundary: depth 0 by definition. Searching would give the smallest
+  // of the rounded plane distances (+-1e-16) of the facets it reaches through the vertex (with
+  // Qhull's triangulated coplanar facets, also facets not incident to it), and which ones it
+  // reaches depends on rho.
+  std::vector<char> on_hull(static_cast<size_t>(nv), 0);
+  for (Eigen::Index f = 0; f < nh; ++f)
+    for (int k = 0; k < 3; ++k) on_hull[static_cast<size_t>(hull.F(f, k))] = 1;
   auto plane = [&](std::uint32_t f, const Eigen::Vector3d& x) { return d[f] - n.row(f).dot(x); };
   // For x inside the hull, every facet's plane distance is >= the distance to the hull
   // boundary, with equality for the facet holding the nearest boundary point p; that facet has a
@@ -232,6 +240,10 @@ Eigen::VectorXd sulcal_depth(const SurfaceMesh& s, const ConvexHull& hull) {
     std::vector<std::pair<std::uint32_t, double>> hits;
 #pragma omp for schedule(dynamic, 256)
     for (Eigen::Index i = 0; i < nv; ++i) {
+      if (on_hull[static_cast<size_t>(i)]) {
+        depth[i] = 0;
+        continue;
+      }
       const Eigen::Vector3d x = s.V.row(i).transpose();
       std::uint32_t idx = 0;
       double d2 = 0;

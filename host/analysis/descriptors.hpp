@@ -59,7 +59,7 @@ Eigen::VectorXd shape_index(const PrincipalCurvatures& k);
 Eigen::VectorXd curvedness(const PrincipalCurvatures& k);
 
 /// Distance from every vertex of s to the boundary of `hull` (the convex hull of s.V, from
-/// convex_hull(s.V)); #V values >= 0 in the length unit of s.V.
+/// convex_hull(s.V)); #V values >= 0 in the length unit of s.V, exactly 0 at hull vertices.
 Eigen::VectorXd sulcal_depth(const SurfaceMesh& s, const ConvexHull& hull);
 /// The same with the hull computed here (DataError "degenerate-points" as convex_hull).
 Eigen::VectorXd sulcal_depth(const SurfaceMesh& s);

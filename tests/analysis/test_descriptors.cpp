@@ -243,6 +243,14 @@ TEST(Descriptors, SulcalDepthEqualsTheMinimumOverAllHullPlanes) {
   }
   EXPECT_LT(err, 1e-14);           // the same planes, rounded differently (measured 3.3e-16)
   EXPECT_GT(sd.maxCoeff(), 0.02);  // the surface has sulci
+  // Hull vertices are on the boundary: exactly 0, not the rounding of some facet's plane.
+  int on_hull = 0;
+  for (Eigen::Index f = 0; f < h.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(sd[h.F(f, k)], 0.0);
+      ++on_hull;
+    }
+  EXPECT_GT(on_hull, 0);
 }
 
 TEST(Descriptors, RealSphericalHarmonicsAreOrthonormalAndMatchTheLegendreFunctions) {
