@@ -71,6 +71,17 @@ StudyPrepared prepare_study(const StudyConfig& cfg, bool quiet) {
   return p;
 }
 
+namespace {
+// <member>.xdmf and <member>.physical.xdmf, the sidecars simulate writes, from the member file.
+void write_member_sidecars(const fs::path& out, const StudyPrepared& p) {
+  const h5::File res = h5::File::open_read(out);
+  Normalization norm = p.norm;
+  const h5::InputFrame frame = h5::read_input_frame(res, &norm);
+  const h5::ResultXdmf view = h5::result_xdmf(res);
+  write_result_sidecars(out, view.entities, view.comment, norm, frame.units, frame.file);
+}
+}  // namespace
+
 void simulate_member(const StudyConfig& cfg, const StudyPrepared& p, const Member& m, const StudyOptions& opt) {
   const fs::path out = member_result_path(cfg.out_dir, m);
   const MemberLock lock(fs::path(out.string() + ".lock"), fmt::format("member {} {}", m.index, m.name()), opt.quiet);
@@ -78,6 +89,12 @@ void simulate_member(const StudyConfig& cfg, const StudyPrepared& p, const Membe
   const RunIdentity id = member_run_identity(p, m);
   if (member_matches(out, id.hash(), &why, &id)) {
     if (!opt.quiet) spdlog::info("study: member {} ({}) is complete, skipped", m.index, m.name());
+    // A member completed by an older cortexfold, or whose sidecars were deleted, gets them now
+    // (they are views of the member file, so rewriting them loses nothing).
+    fs::path xdmf = out, physical = out;
+    xdmf.replace_extension(".xdmf");
+    physical.replace_extension(".physical.xdmf");
+    if (!fs::exists(xdmf) || !fs::exists(physical)) write_member_sidecars(out, p);
     return;
   }
   if (!why.empty()) spdlog::warn("study: member {} ({}): {}; recomputed", m.index, m.name(), why);
@@ -103,12 +120,7 @@ void simulate_member(const StudyConfig& cfg, const StudyPrepared& p, const Membe
   spec.input_units = mesh_file_units(p.mesh.source);  // as simulate: the unit the mesh file records, if any
   try {
     run_simulation(spec);
-    // <member>.xdmf and <member>.physical.xdmf, the sidecars simulate writes.
-    const h5::File res = h5::File::open_read(out);
-    Normalization norm = p.norm;
-    const h5::InputFrame frame = h5::read_input_frame(res, &norm);
-    const h5::ResultXdmf view = h5::result_xdmf(res);
-    write_result_sidecars(out, view.entities, view.comment, norm, frame.units, frame.file);
+    write_member_sidecars(out, p);
   } catch (const DataError& e) {
     const std::string what = e.what();
     if (what.find(m.name()) != std::string::npos) throw;

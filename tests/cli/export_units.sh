@@ -4,7 +4,8 @@
 # a Netgen file cannot hold it; simulate takes the record as the default of --input-units
 # (result /mesh/normalization@input_units), --input-units overrides it, a record of an unknown
 # unit is refused (exit 1, file and line); simulate writes run.xdmf and run.physical.xdmf; a
-# study member gets both sidecars and the unit of its mesh file. Skips (77) without nibabel/h5py.
+# study member gets both sidecars and the unit of its mesh file, and gets deleted sidecars back
+# on a rerun without being recomputed. Skips (77) without nibabel/h5py.
 source "$(dirname "$0")/common.sh"
 PY=/usr/bin/python3
 $PY -c "import nibabel.freesurfer, h5py" 2>/dev/null || { echo "SKIP: $PY lacks nibabel or h5py"; exit 77; }
@@ -112,6 +113,16 @@ if [ -n "$member" ]; then
   for e in xdmf physical.xdmf; do
     [ -s "${member%.h5}.$e" ] && pass_count=$((pass_count + 1)) || { echo "FAIL: no ${member%.h5}.$e"; fail=1; }
   done
+  # A complete member whose sidecars are gone (deleted, or made by an older cortexfold) gets
+  # them back on the next run, without being recomputed.
+  before=$(sha256sum "$member" | cut -d' ' -f1)
+  rm -f "${member%.h5}.xdmf" "${member%.h5}.physical.xdmf"
+  expect_exit 0 "study rerun after deleting a member's sidecars" -- "$CF" study units.toml --out study-out --quiet --jobs 1
+  for e in xdmf physical.xdmf; do
+    [ -s "${member%.h5}.$e" ] && pass_count=$((pass_count + 1)) || { echo "FAIL: the rerun did not write ${member%.h5}.$e back"; fail=1; }
+  done
+  [ "$(sha256sum "$member" | cut -d' ' -f1)" = "$before" ] && pass_count=$((pass_count + 1)) ||
+    { echo "FAIL: the rerun recomputed the complete member $member"; fail=1; }
 else
   echo "FAIL: the study wrote no member result"; fail=1
 fi
