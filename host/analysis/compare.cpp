@@ -68,8 +68,7 @@ SurfaceAnalysis analyze_surface(const SurfaceMesh& s, const CompareOptions& opt,
   // smoothed next); otherwise in the smoothing chain below, beside the eigen chain, with the
   // one hull that the global shape uses.
   const bool texture_is_curvature = opt.texture == TextureKind::ShapeIndex || opt.texture == TextureKind::Curvedness;
-  const bool want_curvatures = opt.descriptors || texture_is_curvature;
-  const bool want_depth = (opt.descriptors && opt.global_shape) || opt.texture == TextureKind::SulcalDepth;
+  const bool texture_is_depth = opt.texture == TextureKind::SulcalDepth;
   std::optional<ConvexHull> hull;
   auto curvature_descriptors = [&]() {
     r.curvatures = principal_curvatures(s, N);
@@ -81,7 +80,7 @@ SurfaceAnalysis analyze_surface(const SurfaceMesh& s, const CompareOptions& opt,
     r.sulcal_depth = sulcal_depth(s, *hull);
   };
   if (texture_is_curvature) curvature_descriptors();
-  if (opt.texture == TextureKind::SulcalDepth) depth_descriptor();
+  if (texture_is_depth) depth_descriptor();
   r.times.descriptors = sw.lap();
 
   const Eigen::VectorXd& raw = [&]() -> const Eigen::VectorXd& {
@@ -127,8 +126,8 @@ SurfaceAnalysis analyze_surface(const SurfaceMesh& s, const CompareOptions& opt,
       r.shape = global_shape(s, *hull);
     }
     t_shape = w.lap();
-    if (want_curvatures && !texture_is_curvature) curvature_descriptors();
-    if (want_depth && opt.texture != TextureKind::SulcalDepth) depth_descriptor();
+    if (opt.descriptors && !texture_is_curvature) curvature_descriptors();
+    if (opt.descriptors && opt.global_shape && !texture_is_depth) depth_descriptor();
     hull.reset();
     t_descriptors = w.lap();
   };

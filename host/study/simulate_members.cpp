@@ -91,10 +91,9 @@ void simulate_member(const StudyConfig& cfg, const StudyPrepared& p, const Membe
     if (!opt.quiet) spdlog::info("study: member {} ({}) is complete, skipped", m.index, m.name());
     // A member completed by an older cortexfold, or whose sidecars were deleted, gets them now
     // (they are views of the member file, so rewriting them loses nothing).
-    fs::path xdmf = out, physical = out;
+    fs::path xdmf = out;
     xdmf.replace_extension(".xdmf");
-    physical.replace_extension(".physical.xdmf");
-    if (!fs::exists(xdmf) || !fs::exists(physical)) write_member_sidecars(out, p);
+    if (!fs::exists(xdmf) || !fs::exists(input_frame_xdmf_path(out))) write_member_sidecars(out, p);
     return;
   }
   if (!why.empty()) spdlog::warn("study: member {} ({}): {}; recomputed", m.index, m.name(), why);
